@@ -15,7 +15,9 @@ Layout: ``q = [x, y, z, qx, qy, qz, qw, θ…]``, ``v = [v_local, ω_local, θ̇
 (Pinocchio's free-flyer). See ``docs/dynamics.md``.
 """
 
+from .aba import aba
 from .configuration import difference, integrate, random_configuration
+from .contact import ConfigError, FloorParams
 from .crba import crba
 from .kinematics import (
     body_jacobian,
@@ -34,12 +36,20 @@ from .lagrangian import (
 )
 from .model import Data, Geometry, Model, URDFError, load_model, load_model_from_string, rh1_model
 from .rnea import gravity_torques, nonlinear_effects, rnea
+from .simulator import BatchSimulator, SimConfig, SimulationDiverged, Simulator, kinetic_energy, momentum
 
 __all__ = [
+    "BatchSimulator",
+    "ConfigError",
     "Data",
+    "FloorParams",
     "Geometry",
     "Model",
+    "SimConfig",
+    "SimulationDiverged",
+    "Simulator",
     "URDFError",
+    "aba",
     "body_jacobian",
     "center_of_mass",
     "coriolis_matrix",
@@ -50,10 +60,12 @@ __all__ = [
     "gravity_torques",
     "integrate",
     "jacobian_center_of_mass",
+    "kinetic_energy",
     "lagrangian_inverse_dynamics",
     "lagrangian_mass_matrix",
     "load_model",
     "load_model_from_string",
+    "momentum",
     "nonlinear_effects",
     "potential_energy",
     "potential_gradient",

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .model import KIN_AXIS, KIN_H, KIN_INERTIA, KIN_MASS, KIN_POS, KIN_ROT, TOPO_IQ, TOPO_TYPE
+from .model import KIN_AXIS, KIN_H, KIN_INERTIA, KIN_MASS, KIN_POS, KIN_ROT, TOPO_AXIS, TOPO_IQ, TOPO_TYPE
 
 W_R = 0
 W_P = 9
@@ -69,6 +69,23 @@ def joint_transform(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray, i
     theta = q[topology[i, TOPO_IQ]]
     kin = body_kin[i]
     row = work[i]
+    k = topology[i, TOPO_AXIS]
+    if k >= 0:
+        # X_i's rotation is 1 and A_i = (0, ±e_k): a rotation about a coordinate axis.
+        s = math.sin(theta) * kin[KIN_AXIS + 3 + k]
+        c = math.cos(theta)
+        a = (k + 1) % 3
+        b = (k + 2) % 3
+        for r in range(9):
+            row[r] = 0.0
+        row[4 * k] = 1.0
+        row[4 * a] = c
+        row[4 * b] = c
+        row[3 * a + b] = -s
+        row[3 * b + a] = s
+        for r in range(3):
+            row[W_P + r] = kin[KIN_POS + r]
+        return
     if topology[i, TOPO_TYPE] == 1:
         wx, wy, wz = kin[KIN_AXIS + 3], kin[KIN_AXIS + 4], kin[KIN_AXIS + 5]
         s = math.sin(theta)
@@ -104,8 +121,7 @@ def joint_transform(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray, i
 
 
 @njit(cache=True)
-def motion_to_child(work: np.ndarray, i: int, src: np.ndarray, so: int, dst: np.ndarray,
-                    do: int) -> None:
+def motion_to_child(work: np.ndarray, i: int, src: np.ndarray, so: int, dst: np.ndarray, do: int) -> None:
     """dst = Ad_{T_{λ,i}⁻¹} src: a twist of the parent frame in body i's frame (MLS eq. 2.58).
 
     ω_i = Rᵀ ω_λ,  v_i = Rᵀ (v_λ − p × ω_λ).

@@ -58,13 +58,16 @@ KIN_AXIS = 12  # 6: joint screw axis (v, ω) in the body frame
 KIN_MASS = 18  # 1: body mass (links on fixed joints merged in)
 KIN_H = 19  # 3: first mass moment m·c, c the COG in the body frame
 KIN_INERTIA = 22  # 9: rotational inertia about the body-frame origin, body axes, row-major
-KIN_COLS = 31
+KIN_G6 = 31  # 36: the spatial inertia G_i (6 × 6, row-major), for the ABA
+KIN_COLS = 67
 
 # Columns of Model.topology.
 TOPO_PARENT = 0
 TOPO_TYPE = 1
 TOPO_IQ = 2
 TOPO_IV = 3
+TOPO_AXIS = 4  # k ∈ {0, 1, 2} when X_i's rotation is 1 and the revolute axis is ±e_k; −1 otherwise
+TOPO_COLS = 5
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 RH1_URDF = REPO_ROOT / "configs" / "rh1.urdf"
@@ -111,7 +114,7 @@ class Model:
     body_names: tuple[str, ...]
     joint_names: tuple[str, ...]
     frame_names: tuple[str, ...]
-    topology: NDArray[np.int64]  # (nb, 4): parent body, joint type, q index, v index
+    topology: NDArray[np.int64]  # (nb, TOPO_COLS): parent body, joint type, q index, v index, aligned axis
     body_kin: Array  # (nb, KIN_COLS) packed kinematics and inertia (see KIN_*)
     home_placement: Array  # (nb, 4, 4) X_i: body frame in its parent body frame at θ = 0
     axis_body: Array  # (nb, 6) A_i: joint screw (v, ω) in the body frame
@@ -220,7 +223,12 @@ class Data:
         self.composite = np.zeros((nb, 13))
         self.subtree = np.zeros((nb, 4))  # subtree mass and mass-weighted world COG
         self.fbuf = np.zeros((2, 6))
-        self.zero_v = np.zeros(nv)  # read-only by convention: a zero velocity/acceleration
+        self.aba_work = np.zeros((nb, 56))  # see dynamics.aba.AB_*
+        self.aba_scratch = np.zeros(84)
+        self.ddq = np.zeros(nv)
+        self.fext_zero = np.zeros((nb, 6))  # read-only by convention
+        self.zero_v = np.zeros(nv)
+        self.zero_nb = np.zeros(nb)  # read-only by convention: a zero velocity/acceleration
         self.tau = np.zeros(nv)
         self.nle = np.zeros(nv)
         self.g = np.zeros(nv)
@@ -541,16 +549,23 @@ def load_model_from_string(
         twist_home[i] = lie.adjoint(home_pose[i]) @ axis[i]
     cog_home = home_pose @ cog_placement
 
-    topology = np.zeros((nb, 4), dtype=np.int64)
+    topology = np.zeros((nb, TOPO_COLS), dtype=np.int64)
     body_kin = np.zeros((nb, KIN_COLS))
     for i in range(nb):
-        topology[i] = (parent_body[i], jtype[i], 0 if i == 0 else 6 + i, 0 if i == 0 else 5 + i)
+        aligned = -1
+        if jtype[i] == JOINT_REVOLUTE and np.array_equal(placement[i][:3, :3], np.eye(3)):
+            w = axis[i][3:]
+            hits = np.flatnonzero(np.abs(w) == 1.0)
+            if len(hits) == 1 and np.count_nonzero(w) == 1:
+                aligned = int(hits[0])
+        topology[i] = (parent_body[i], jtype[i], 0 if i == 0 else 6 + i, 0 if i == 0 else 5 + i, aligned)
         body_kin[i, KIN_ROT:KIN_ROT + 9] = placement[i][:3, :3].ravel()
         body_kin[i, KIN_POS:KIN_POS + 3] = placement[i][:3, 3]
         body_kin[i, KIN_AXIS:KIN_AXIS + 6] = axis[i]
         body_kin[i, KIN_MASS] = mass[i]
         body_kin[i, KIN_H:KIN_H + 3] = first_moment[i]
         body_kin[i, KIN_INERTIA:KIN_INERTIA + 9] = I_origin[i].ravel()
+        body_kin[i, KIN_G6:KIN_G6 + 36] = spatial_inertia[i].ravel()
 
     lim = np.array(limits[1:]).reshape(-1, 6)
     return Model(

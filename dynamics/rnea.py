@@ -55,6 +55,23 @@ def base_transform(q: np.ndarray, work: np.ndarray) -> None:
 
 
 @njit(cache=True)
+def gyroscopic_force(body_kin: np.ndarray, i: int, work: np.ndarray, out: np.ndarray, o: int) -> None:
+    """out[o:o+6] = −ad_{V_i}ᵀ G_i V_i = (ω × P, v × P + ω × L), (P, L) = G_i V_i (seed paper eq. 16)."""
+    row = work[i]
+    body_inertia_times(body_kin, i, row, W_V, out, o)
+    Px, Py, Pz = out[o], out[o + 1], out[o + 2]
+    Lx, Ly, Lz = out[o + 3], out[o + 4], out[o + 5]
+    vx, vy, vz = row[W_V], row[W_V + 1], row[W_V + 2]
+    wx, wy, wz = row[W_V + 3], row[W_V + 4], row[W_V + 5]
+    out[o] = wy * Pz - wz * Py
+    out[o + 1] = wz * Px - wx * Pz
+    out[o + 2] = wx * Py - wy * Px
+    out[o + 3] = vy * Pz - vz * Py + wy * Lz - wz * Ly
+    out[o + 4] = vz * Px - vx * Pz + wz * Lx - wx * Lz
+    out[o + 5] = vx * Py - vy * Px + wx * Ly - wy * Lx
+
+
+@njit(cache=True)
 def body_force(body_kin: np.ndarray, i: int, work: np.ndarray) -> None:
     """F_i = G_i V̇_i − ad_{V_i}ᵀ G_i V_i (Park–Bobrow–Ploen eq. 25; seed paper eq. 16)."""
     row = work[i]

@@ -1,0 +1,1074 @@
+"""The simulator: floating-base Rh-1 on a spring-damper floor, stepped in compiled code.
+
+Each substep is MuJoCo's staged pipeline, all inside one compiled call for the
+whole ``step`` (and, for :class:`BatchSimulator`, for all robots at once):
+
+    positions & velocities (ABA pass 1)  →  world poses  →  contact forces (paper §IV-B)
+    →  push wrench  →  joint torques (feed-forward + PD, clamped at the URDF effort)
+    →  accelerations (ABA passes 2–3)  →  integration on SE(3) (Euler or RK4)
+
+The flat state
+--------------
+``state = [q (nq) | v (nv) | anchors (2·nc) | touching (nc)]``, nc contact points:
+q and v in Pinocchio's free-flyer layout (``docs/dynamics.md``), then each contact
+point's friction anchor (x, y) on the floor and a 1/0 flag that it is touching
+(:mod:`dynamics.contact`). ``Simulator.q``/``.v`` are views of it.
+
+Integrators
+-----------
+``euler``: semi-implicit Euler, v' = v + h a, q' = q ⊕ h v'. Joint damping (the PD's
+k_d and the URDF's ``damping``) is taken implicitly, as MuJoCo's implicit
+integrator does: h·k_d is added to the joint's inertia in the ABA (M + h K_d),
+which keeps stiff PD gains stable at h = 1 ms. ``rk4``: Runge–Kutta 4 (RKMK on the
+base, :mod:`dynamics.integrators`), explicit in everything.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numba import njit, prange
+from numpy.typing import NDArray
+
+from ._spatial import W_P, W_V
+from .aba import aba_pass1, aba_pass23
+from .contact import (
+    FP_HEIGHT,
+    FP_KT,
+    SIM_YAML,
+    ConfigError,
+    ContactPoints,
+    FloorParams,
+    as_number,
+    contact_points_from_config,
+    load_yaml,
+    point_force,
+)
+from .crba import crba
+from .integrators import dexpinv_into, integrate_into
+from .kinematics import center_of_mass, forward_kinematics
+from .lagrangian import potential_energy
+from .model import KIN_H, KIN_MASS, Model, rh1_model
+
+Array = NDArray[np.float64]
+
+INTEGRATORS = {"euler": 0, "rk4": 1}
+
+SIM_OK = 0
+SIM_SINGULAR = 5
+SIM_DIVERGED = 6
+
+# Columns of the per-joint parameter array.
+JP_EFFORT = 0
+JP_DAMPING = 1
+JP_KP = 2
+JP_KD = 3
+JP_LOWER = 4
+JP_UPPER = 5
+JP_KLIM = 6  # joint-limit spring, N·m/rad
+JP_DLIM = 7  # joint-limit damper, N·m·s/rad
+JP_COLS = 8
+
+
+class SimulationDiverged(RuntimeError):
+    """The state became non-finite or exploded; the simulator keeps the last good state."""
+
+
+# ---------------------------------------------------------------------------
+# Compiled pipeline
+
+
+@njit(cache=True)
+def world_poses(topology: np.ndarray, work: np.ndarray, world: np.ndarray) -> None:
+    """World pose of every body, world[i] = [R (9, row-major), p (3)], from the local T_{λ,i}."""
+    for k in range(12):
+        world[0, k] = work[0, k]
+    for i in range(1, topology.shape[0]):
+        lam = topology[i, 0]
+        Rl = world[lam]
+        li = work[i]
+        out = world[i]
+        for r in range(3):
+            a0, a1, a2 = Rl[3 * r], Rl[3 * r + 1], Rl[3 * r + 2]
+            out[3 * r] = a0 * li[0] + a1 * li[3] + a2 * li[6]
+            out[3 * r + 1] = a0 * li[1] + a1 * li[4] + a2 * li[7]
+            out[3 * r + 2] = a0 * li[2] + a1 * li[5] + a2 * li[8]
+            out[9 + r] = Rl[9 + r] + a0 * li[W_P] + a1 * li[W_P + 1] + a2 * li[W_P + 2]
+
+
+@njit(cache=True)
+def contact_wrenches(
+    groups: np.ndarray,
+    group_sphere: np.ndarray,
+    cp_local: np.ndarray,
+    floor: np.ndarray,
+    world: np.ndarray,
+    work: np.ndarray,
+    contact: np.ndarray,
+    update: bool,
+    fext: np.ndarray,
+    cforce: np.ndarray,
+) -> None:
+    """Floor forces at every contact sphere (world, into cforce) and their body wrenches (into fext).
+
+    ``groups[g] = (body, first point, end)``; ``group_sphere[g] = (centre (3), radius)`` bounds
+    the group's spheres, so a body well above the floor costs one test. ``cp_local[k] =
+    (centre (3), radius)``; a sphere touches the floor at its lowest point. ``contact`` is
+    the state's tail [anchors (2 nc) | touching (nc)]; with ``update`` the anchors and
+    flags move on (touch-down, lift-off, slip).
+    """
+    nc = cp_local.shape[0]
+    h = floor[FP_HEIGHT]
+    for g in range(groups.shape[0]):
+        b = groups[g, 0]
+        R = world[b]
+        gs = group_sphere[g]
+        cz = R[6] * gs[0] + R[7] * gs[1] + R[8] * gs[2] + R[11]
+        if cz - gs[3] > h:
+            for c in range(groups[g, 1], groups[g, 2]):
+                cforce[c, 0] = 0.0
+                cforce[c, 1] = 0.0
+                cforce[c, 2] = 0.0
+                if update:
+                    contact[2 * nc + c] = 0.0
+            continue
+        V = work[b]
+        wx, wy, wz = V[W_V + 3], V[W_V + 4], V[W_V + 5]
+        fe = fext[b]
+        for c in range(groups[g, 1], groups[g, 2]):
+            rho = cp_local[c, 3]
+            # lowest point of the sphere, in the body frame: centre − ρ Rᵀ e_z
+            rx = cp_local[c, 0] - rho * R[6]
+            ry = cp_local[c, 1] - rho * R[7]
+            rz = cp_local[c, 2] - rho * R[8]
+            pz = R[6] * rx + R[7] * ry + R[8] * rz + R[11]
+            if pz >= h:
+                cforce[c, 0] = 0.0
+                cforce[c, 1] = 0.0
+                cforce[c, 2] = 0.0
+                if update:
+                    contact[2 * nc + c] = 0.0
+                continue
+            px = R[0] * rx + R[1] * ry + R[2] * rz + R[9]
+            py = R[3] * rx + R[4] * ry + R[5] * rz + R[10]
+            bx = V[W_V] + wy * rz - wz * ry
+            by = V[W_V + 1] + wz * rx - wx * rz
+            bz = V[W_V + 2] + wx * ry - wy * rx
+            vx = R[0] * bx + R[1] * by + R[2] * bz
+            vy = R[3] * bx + R[4] * by + R[5] * bz
+            vz = R[6] * bx + R[7] * by + R[8] * bz
+            fx, fy, fz, slip = point_force(
+                floor, px, py, pz, vx, vy, vz, contact[2 * c], contact[2 * c + 1], contact[2 * nc + c]
+            )
+            if update:
+                if fz > 0.0:
+                    if contact[2 * nc + c] < 0.5:
+                        contact[2 * c] = px
+                        contact[2 * c + 1] = py
+                        contact[2 * nc + c] = 1.0
+                    elif slip:
+                        contact[2 * c] = px + fx / floor[FP_KT]
+                        contact[2 * c + 1] = py + fy / floor[FP_KT]
+                else:
+                    contact[2 * nc + c] = 0.0
+            cforce[c, 0] = fx
+            cforce[c, 1] = fy
+            cforce[c, 2] = fz
+            # Body-frame wrench about the body origin: f_b = Rᵀ f, τ_b = r × f_b.
+            gx = R[0] * fx + R[3] * fy + R[6] * fz
+            gy = R[1] * fx + R[4] * fy + R[7] * fz
+            gz = R[2] * fx + R[5] * fy + R[8] * fz
+            fe[0] += gx
+            fe[1] += gy
+            fe[2] += gz
+            fe[3] += ry * gz - rz * gy
+            fe[4] += rz * gx - rx * gz
+            fe[5] += rx * gy - ry * gx
+
+
+@njit(cache=True)
+def push_wrenches(body_kin: np.ndarray, world: np.ndarray, push: np.ndarray, fext: np.ndarray) -> None:
+    """Add push[i] = (force, torque), world frame, applied at body i's COG, as body wrenches."""
+    for i in range(push.shape[0]):
+        fx, fy, fz = push[i, 0], push[i, 1], push[i, 2]
+        tx, ty, tz = push[i, 3], push[i, 4], push[i, 5]
+        if fx == 0.0 and fy == 0.0 and fz == 0.0 and tx == 0.0 and ty == 0.0 and tz == 0.0:
+            continue
+        R = world[i]
+        m = body_kin[i, KIN_MASS]
+        cx = body_kin[i, KIN_H] / m if m > 0.0 else 0.0
+        cy = body_kin[i, KIN_H + 1] / m if m > 0.0 else 0.0
+        cz = body_kin[i, KIN_H + 2] / m if m > 0.0 else 0.0
+        gx = R[0] * fx + R[3] * fy + R[6] * fz
+        gy = R[1] * fx + R[4] * fy + R[7] * fz
+        gz = R[2] * fx + R[5] * fy + R[8] * fz
+        fext[i, 0] += gx
+        fext[i, 1] += gy
+        fext[i, 2] += gz
+        fext[i, 3] += R[0] * tx + R[3] * ty + R[6] * tz + cy * gz - cz * gy
+        fext[i, 4] += R[1] * tx + R[4] * ty + R[7] * tz + cz * gx - cx * gz
+        fext[i, 5] += R[2] * tx + R[5] * ty + R[8] * tz + cx * gy - cy * gx
+
+
+@njit(cache=True)
+def joint_torques(
+    jparams: np.ndarray,
+    tau_ff: np.ndarray,
+    q_target: np.ndarray,
+    q: np.ndarray,
+    v: np.ndarray,
+    implicit_dt: float,
+    tau: np.ndarray,
+    armature: np.ndarray,
+    applied: np.ndarray,
+) -> None:
+    """τ_j = clamp(τ_ff + k_p (q* − q) − k_d θ̇, ±effort) − damping θ̇ + τ_limit (into tau[6:]).
+
+    τ_limit is a one-sided spring-damper beyond the URDF position limits (the joint's
+    mechanical stop): −k_lim (θ − θ_max) − d_lim θ̇ above θ_max, likewise below θ_min.
+    With ``implicit_dt`` > 0, armature[j + 1] = h (k_d + damping [+ d_lim]) makes the ABA
+    take the damping implicitly (k_d only while the motor is not saturated).
+    """
+    for k in range(6):
+        tau[k] = 0.0
+    armature[0] = 0.0
+    for j in range(jparams.shape[0]):
+        qd = v[6 + j]
+        kd = jparams[j, JP_KD]
+        u = tau_ff[j] + jparams[j, JP_KP] * (q_target[j] - q[7 + j]) - kd * qd
+        lim = jparams[j, JP_EFFORT]
+        if u > lim:
+            u = lim
+            kd = 0.0
+        elif u < -lim:
+            u = -lim
+            kd = 0.0
+        applied[j] = u
+        d = kd + jparams[j, JP_DAMPING]
+        t = u - jparams[j, JP_DAMPING] * qd
+        th = q[7 + j]
+        if th > jparams[j, JP_UPPER]:
+            t -= jparams[j, JP_KLIM] * (th - jparams[j, JP_UPPER]) + jparams[j, JP_DLIM] * qd
+            d += jparams[j, JP_DLIM]
+        elif th < jparams[j, JP_LOWER]:
+            t -= jparams[j, JP_KLIM] * (th - jparams[j, JP_LOWER]) + jparams[j, JP_DLIM] * qd
+            d += jparams[j, JP_DLIM]
+        tau[6 + j] = t
+        armature[j + 1] = implicit_dt * d
+
+
+@njit(cache=True)
+def _acceleration(
+    r,
+    topology,
+    body_kin,
+    gravity,
+    groups,
+    group_sphere,
+    cp_local,
+    floor,
+    jparams,
+    q,
+    v,
+    update,
+    implicit_dt,
+    tau_ff,
+    q_target,
+    push,
+    pushing,
+    states,
+    work,
+    ab,
+    scratch,
+    world,
+    fext,
+    tau,
+    armature,
+    applied,
+    cforce,
+    nq,
+    nv,
+    qdd,
+):
+    """a(q, v) for robot r with contact, push and joint torques; returns the ABA status."""
+    aba_pass1(topology, body_kin, q, v, work[r], ab[r])
+    world_poses(topology, work[r], world[r])
+    fe = fext[r]
+    for i in range(fe.shape[0]):
+        for k in range(6):
+            fe[i, k] = 0.0
+    contact_wrenches(
+        groups, group_sphere, cp_local, floor, world[r], work[r], states[r, nq + nv :], update, fe, cforce[r]
+    )
+    if pushing:
+        push_wrenches(body_kin, world[r], push[r], fe)
+    joint_torques(jparams, tau_ff[r], q_target[r], q, v, implicit_dt, tau[r], armature[r], applied[r])
+    return aba_pass23(topology, body_kin, gravity, tau[r], fe, armature[r], work[r], ab[r], scratch[r], qdd)
+
+
+@njit(cache=True)
+def _healthy(q: np.ndarray, v: np.ndarray, max_speed: float) -> bool:
+    for k in range(q.shape[0]):
+        if not math.isfinite(q[k]) or abs(q[k]) > 1e6:
+            return False
+    for k in range(v.shape[0]):
+        if not math.isfinite(v[k]) or abs(v[k]) > max_speed:
+            return False
+    return True
+
+
+@njit(cache=True)
+def simulate_robot(
+    r,
+    topology,
+    body_kin,
+    gravity,
+    groups,
+    group_sphere,
+    cp_local,
+    floor,
+    jparams,
+    integrator,
+    dt,
+    n_sub,
+    max_speed,
+    states,
+    tau_ff,
+    q_target,
+    push,
+    push_time,
+    sim_time,
+    work,
+    ab,
+    scratch,
+    world,
+    fext,
+    tau,
+    armature,
+    applied,
+    cforce,
+    kbuf,
+    qbuf,
+    status,
+):
+    """n_sub substeps of robot r (the whole pipeline, module doc); status[r] says how it ended."""
+    nq = 7 + jparams.shape[0]
+    nv = nq - 1
+    K = kbuf[r]
+    Q = qbuf[r]
+    state = states[r]
+    q0 = state[:nq]
+    v0 = state[nq : nq + nv]
+    status[r] = SIM_OK
+    for _ in range(n_sub):
+        pushing = push_time[r] > 0.0
+        if integrator == 0:
+            st = _acceleration(
+                r,
+                topology,
+                body_kin,
+                gravity,
+                groups,
+                group_sphere,
+                cp_local,
+                floor,
+                jparams,
+                q0,
+                v0,
+                True,
+                dt,
+                tau_ff,
+                q_target,
+                push,
+                pushing,
+                states,
+                work,
+                ab,
+                scratch,
+                world,
+                fext,
+                tau,
+                armature,
+                applied,
+                cforce,
+                nq,
+                nv,
+                K[4],
+            )
+            if st != 0:
+                status[r] = SIM_SINGULAR
+                return
+            for k in range(nv):
+                K[10, k] = v0[k] + dt * K[4, k]
+            integrate_into(q0, K[10], dt, Q[1])
+        else:
+            # RKMK 4: stage s has ψ = c_s h dψ_{s−1}, v_s = v0 + c_s h dv_{s−1}.
+            for s in range(4):
+                if s == 0:
+                    for k in range(nv):
+                        K[9, k] = v0[k]
+                        K[0, k] = v0[k]
+                    for k in range(nq):
+                        Q[0, k] = q0[k]
+                else:
+                    c = dt if s == 3 else 0.5 * dt
+                    for k in range(nv):
+                        K[8, k] = c * K[s - 1, k]
+                        K[9, k] = v0[k] + c * K[4 + s - 1, k]
+                    integrate_into(q0, K[8], 1.0, Q[0])
+                    dexpinv_into(K[8], K[9], K[s])
+                st = _acceleration(
+                    r,
+                    topology,
+                    body_kin,
+                    gravity,
+                    groups,
+                    group_sphere,
+                    cp_local,
+                    floor,
+                    jparams,
+                    Q[0],
+                    K[9],
+                    s == 0,
+                    0.0,
+                    tau_ff,
+                    q_target,
+                    push,
+                    pushing,
+                    states,
+                    work,
+                    ab,
+                    scratch,
+                    world,
+                    fext,
+                    tau,
+                    armature,
+                    applied,
+                    cforce,
+                    nq,
+                    nv,
+                    K[4 + s],
+                )
+                if st != 0:
+                    status[r] = SIM_SINGULAR
+                    return
+            for k in range(nv):
+                K[8, k] = dt / 6.0 * (K[0, k] + 2.0 * K[1, k] + 2.0 * K[2, k] + K[3, k])
+                K[10, k] = v0[k] + dt / 6.0 * (K[4, k] + 2.0 * K[5, k] + 2.0 * K[6, k] + K[7, k])
+            integrate_into(q0, K[8], 1.0, Q[1])
+        if not _healthy(Q[1], K[10], max_speed):
+            status[r] = SIM_DIVERGED
+            return
+        for k in range(nq):
+            q0[k] = Q[1, k]
+        for k in range(nv):
+            v0[k] = K[10, k]
+        if pushing:
+            push_time[r] -= dt
+        sim_time[r] += dt
+    # Contact forces at the final state, for reporting (anchors untouched).
+    aba_pass1(topology, body_kin, q0, v0, work[r], ab[r])
+    world_poses(topology, work[r], world[r])
+    fe = fext[r]
+    for i in range(fe.shape[0]):
+        for k in range(6):
+            fe[i, k] = 0.0
+    contact_wrenches(
+        groups, group_sphere, cp_local, floor, world[r], work[r], states[r, nq + nv :], False, fe, cforce[r]
+    )
+
+
+@njit(cache=True)
+def simulate_serial(
+    topology,
+    body_kin,
+    gravity,
+    groups,
+    group_sphere,
+    cp_local,
+    floor,
+    jparams,
+    integrator,
+    dt,
+    n_sub,
+    max_speed,
+    states,
+    tau_ff,
+    q_target,
+    push,
+    push_time,
+    sim_time,
+    work,
+    ab,
+    scratch,
+    world,
+    fext,
+    tau,
+    armature,
+    applied,
+    cforce,
+    kbuf,
+    qbuf,
+    status,
+):
+    for r in range(states.shape[0]):
+        simulate_robot(
+            r,
+            topology,
+            body_kin,
+            gravity,
+            groups,
+            group_sphere,
+            cp_local,
+            floor,
+            jparams,
+            integrator,
+            dt,
+            n_sub,
+            max_speed,
+            states,
+            tau_ff,
+            q_target,
+            push,
+            push_time,
+            sim_time,
+            work,
+            ab,
+            scratch,
+            world,
+            fext,
+            tau,
+            armature,
+            applied,
+            cforce,
+            kbuf,
+            qbuf,
+            status,
+        )
+
+
+@njit(cache=True, parallel=True)
+def simulate_parallel(
+    topology,
+    body_kin,
+    gravity,
+    groups,
+    group_sphere,
+    cp_local,
+    floor,
+    jparams,
+    integrator,
+    dt,
+    n_sub,
+    max_speed,
+    states,
+    tau_ff,
+    q_target,
+    push,
+    push_time,
+    sim_time,
+    work,
+    ab,
+    scratch,
+    world,
+    fext,
+    tau,
+    armature,
+    applied,
+    cforce,
+    kbuf,
+    qbuf,
+    status,
+):
+    for r in prange(states.shape[0]):
+        simulate_robot(
+            r,
+            topology,
+            body_kin,
+            gravity,
+            groups,
+            group_sphere,
+            cp_local,
+            floor,
+            jparams,
+            integrator,
+            dt,
+            n_sub,
+            max_speed,
+            states,
+            tau_ff,
+            q_target,
+            push,
+            push_time,
+            sim_time,
+            work,
+            ab,
+            scratch,
+            world,
+            fext,
+            tau,
+            armature,
+            applied,
+            cforce,
+            kbuf,
+            qbuf,
+            status,
+        )
+
+
+# ---------------------------------------------------------------------------
+# Python API
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Everything a simulator needs besides the model (``configs/sim.yaml``)."""
+
+    floor: FloorParams
+    contacts: dict
+    dt: float = 1e-3
+    integrator: str = "euler"
+    max_speed: float = 1e3
+    limit_frequency: float = 100.0  # joint stops: ω, rad/s (k_lim = I_j ω², d_lim = 2 ζ I_j ω)
+    limit_damping_ratio: float = 0.7  # ζ
+
+    @classmethod
+    def load(cls, source: str | Path | dict | None = None) -> SimConfig:
+        """From a YAML file, a dict of the same shape, or the bundled ``configs/sim.yaml``."""
+        data = load_yaml(SIM_YAML if source is None else source) if not isinstance(source, dict) else source
+        unknown = set(data) - {"floor", "contacts", "simulation"}
+        if unknown:
+            raise ConfigError(f"unknown section(s) {sorted(unknown)}; known: floor, contacts, simulation")
+        floor = FloorParams.from_dict(data.get("floor", {}))
+        contacts = data.get("contacts", {"frames": ["l_sole", "r_sole"], "grid": [2, 2]})
+        sim = data.get("simulation", {})
+        if not isinstance(sim, dict):
+            raise ConfigError("simulation must be a mapping")
+        unknown = set(sim) - {"dt", "integrator", "max_speed", "limit_frequency", "limit_damping_ratio"}
+        if unknown:
+            raise ConfigError(f"simulation: unknown field(s) {sorted(unknown)}")
+        dt = as_number(sim.get("dt", 1e-3), "simulation.dt")
+        if not (0.0 < dt <= 0.1):
+            raise ConfigError(f"simulation.dt must be a number in (0, 0.1] s, got {dt!r}")
+        integrator = sim.get("integrator", "euler")
+        if integrator not in INTEGRATORS:
+            raise ConfigError(f"simulation.integrator must be one of {sorted(INTEGRATORS)}, got {integrator!r}")
+        max_speed = as_number(sim.get("max_speed", 1e3), "simulation.max_speed")
+        if not max_speed > 0:
+            raise ConfigError(f"simulation.max_speed must be a positive number, got {max_speed!r}")
+        lim_k = as_number(sim.get("limit_frequency", 100.0), "simulation.limit_frequency")
+        lim_d = as_number(sim.get("limit_damping_ratio", 0.7), "simulation.limit_damping_ratio")
+        if lim_k < 0 or lim_d < 0:
+            raise ConfigError("simulation.limit_frequency and simulation.limit_damping_ratio must be ≥ 0")
+        return cls(floor, contacts, float(dt), integrator, float(max_speed), lim_k, lim_d)
+
+
+class BatchSimulator:
+    """N robots of one model stepped together: one compiled call (``prange`` over robots).
+
+    ``states`` is (N, state_size), each row the flat state of the module doc. Robot k
+    of a batch gives bit for bit the numbers of a single :class:`Simulator` with
+    the same inputs. A robot whose state diverges keeps its last good state and is
+    flagged in the array :meth:`step` returns.
+    """
+
+    def __init__(
+        self,
+        num_robots: int,
+        model: Model | None = None,
+        *,
+        config: str | Path | dict | SimConfig | None = None,
+        dt: float | None = None,
+        integrator: str | None = None,
+        parallel: bool = True,
+    ) -> None:
+        if int(num_robots) < 1:
+            raise ValueError(f"num_robots must be ≥ 1, got {num_robots}")
+        self.model = rh1_model() if model is None else model
+        cfg = config if isinstance(config, SimConfig) else SimConfig.load(config)
+        if integrator is not None and integrator not in INTEGRATORS:
+            raise ValueError(f"integrator must be one of {sorted(INTEGRATORS)}, got {integrator!r}")
+        if dt is not None and not (0.0 < dt <= 0.1):
+            raise ValueError(f"dt must be in (0, 0.1] s, got {dt!r}")
+        self.config = cfg
+        self.dt = float(cfg.dt if dt is None else dt)
+        self.integrator = cfg.integrator if integrator is None else integrator
+        self.floor = cfg.floor
+        self._floor = cfg.floor.packed()
+        self.contacts: ContactPoints = contact_points_from_config(self.model, cfg.contacts)
+        self.parallel = parallel
+        m = self.model
+        n, nb, nq, nv, nc, nj = int(num_robots), m.nbodies, m.nq, m.nv, self.contacts.count, m.njoints
+        self.num_robots = n
+        self.state_size = nq + nv + 3 * nc
+        self.states = np.zeros((n, self.state_size))
+        self.jparams = np.zeros((nj, JP_COLS))
+        self.jparams[:, JP_EFFORT] = m.effort_limit
+        self.jparams[:, JP_DAMPING] = m.damping
+        self.jparams[:, JP_LOWER] = m.q_lower
+        self.jparams[:, JP_UPPER] = m.q_upper
+        # Joint stops tuned per joint from its apparent inertia I_j = M_jj at home (the
+        # composite inertia of its subtree about its axis): natural frequency ω, ratio ζ.
+        I_j = np.diag(crba(m, m.create_data(), m.neutral_configuration()))[6:]
+        self.jparams[:, JP_KLIM] = I_j * cfg.limit_frequency**2
+        self.jparams[:, JP_DLIM] = 2.0 * cfg.limit_damping_ratio * I_j * cfg.limit_frequency
+        self.tau_ff = np.zeros((n, nj))
+        self.q_target = np.zeros((n, nj))
+        self.push_wrench = np.zeros((n, nb, 6))
+        self.push_time = np.zeros(n)
+        self.time = np.zeros(n)
+        self.status = np.zeros(n, dtype=np.int64)
+        self._work = np.zeros((n, nb, 30))
+        self._ab = np.zeros((n, nb, 56))
+        self._scratch = np.zeros((n, 84))
+        self._world = np.zeros((n, nb, 12))
+        self._fext = np.zeros((n, nb, 6))
+        self._tau = np.zeros((n, nv))
+        self._armature = np.zeros((n, nb))
+        self.applied_torque = np.zeros((n, nj))
+        self.contact_force = np.zeros((n, nc, 3))
+        self._kbuf = np.zeros((n, 11, nv))
+        self._qbuf = np.zeros((n, 2, nq))
+        cp = self.contacts
+        self._groups = np.ascontiguousarray(np.stack([cp.group_body, cp.group_start[:-1], cp.group_start[1:]], 1))
+        self._group_sphere = np.ascontiguousarray(np.hstack([cp.group_center, cp.group_radius[:, None]]))
+        self._cp_local = np.ascontiguousarray(np.hstack([cp.local, cp.radius[:, None]]))
+        self.reset()
+
+    # -- state ----------------------------------------------------------------
+    @property
+    def q(self) -> Array:
+        return self.states[:, : self.model.nq]
+
+    @property
+    def v(self) -> Array:
+        m = self.model
+        return self.states[:, m.nq : m.nq + m.nv]
+
+    def standing_configuration(self) -> Array:
+        """Home posture, pelvis level, soles sunk to the static depth m g / (n K_f)."""
+        m = self.model
+        q = m.neutral_configuration()
+        if self.contacts.count == 0:
+            return q
+        data = m.create_data()
+        forward_kinematics(m, data, q)
+        cp = self.contacts
+        z = [(data.oMi[b] @ np.append(r, 1.0))[2] - rho for b, r, rho in zip(cp.body, cp.local, cp.radius, strict=True)]
+        n_low = int(np.sum(np.isclose(z, min(z), atol=1e-9)))
+        sink = m.total_mass * float(np.linalg.norm(m.gravity)) / (n_low * self.floor.stiffness)
+        q[2] = self.floor.height - min(z) - sink
+        return q
+
+    def reset(self, q: Array | None = None, v: Array | None = None) -> None:
+        """Every robot to q (default: :meth:`standing_configuration`) and v (default 0)."""
+        m = self.model
+        q = self.standing_configuration() if q is None else np.asarray(q, dtype=float)
+        v = np.zeros(m.nv) if v is None else np.asarray(v, dtype=float)
+        q = np.broadcast_to(q, (self.num_robots, m.nq))
+        v = np.broadcast_to(v, (self.num_robots, m.nv))
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            raise ValueError("reset: q and v must be finite")
+        self.states[:] = 0.0
+        self.states[:, : m.nq] = q
+        self.states[:, 3:7] /= np.linalg.norm(self.states[:, 3:7], axis=1, keepdims=True)
+        self.states[:, m.nq : m.nq + m.nv] = v
+        self.time[:] = 0.0
+        self.push_wrench[:] = 0.0
+        self.push_time[:] = 0.0
+        self.status[:] = SIM_OK
+        self.tau_ff[:] = 0.0
+        self.q_target[:] = self.states[:, 7 : m.nq]
+        self._report_contacts()
+
+    def set_pd_gains(self, kp: Array | float, kd: Array | float) -> None:
+        """Joint PD gains (N·m/rad, N·m·s/rad), per joint or one for all; 0 disables PD."""
+        kp = np.broadcast_to(np.asarray(kp, dtype=float), (self.model.njoints,))
+        kd = np.broadcast_to(np.asarray(kd, dtype=float), (self.model.njoints,))
+        if np.any(kp < 0) or np.any(kd < 0) or not (np.all(np.isfinite(kp)) and np.all(np.isfinite(kd))):
+            raise ValueError("kp and kd must be finite and ≥ 0")
+        self.jparams[:, JP_KP] = kp
+        self.jparams[:, JP_KD] = kd
+
+    def push(
+        self,
+        body: str | int,
+        force: Array,
+        torque: Array = (0.0, 0.0, 0.0),
+        duration: float = 0.1,
+        robots: slice | NDArray | None = None,
+    ) -> None:
+        """Apply a world-frame force (and torque) at a link's COG for ``duration`` seconds."""
+        b = self.model.body_id(body) if isinstance(body, str) else int(body)
+        w = np.concatenate([np.asarray(force, dtype=float), np.asarray(torque, dtype=float)])
+        if w.shape != (6,) or not np.all(np.isfinite(w)):
+            raise ValueError("push: force and torque must be 3 finite numbers each")
+        if not duration > 0:
+            raise ValueError(f"push: duration must be > 0, got {duration!r}")
+        sel = slice(None) if robots is None else robots
+        self.push_wrench[sel] = 0.0
+        self.push_wrench[sel, b] = w
+        self.push_time[sel] = duration
+
+    # -- stepping ---------------------------------------------------------------
+    def _check_joint_array(self, x, name: str) -> Array:
+        a = np.asarray(x, dtype=float)
+        shape = (self.num_robots, self.model.njoints)
+        if a.shape == (self.model.njoints,):
+            a = np.broadcast_to(a, shape)
+        if a.shape != shape:
+            raise ValueError(f"{name} must have shape {shape} or ({self.model.njoints},), got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name} contains NaN or inf")
+        return a
+
+    def step(self, tau: Array | None = None, n_substeps: int = 1, q_target: Array | None = None) -> NDArray:
+        """Advance every robot by n_substeps × dt.
+
+        ``tau`` (N × njoints, or njoints for all): feed-forward joint torques, held over
+        the substeps; ``q_target``: PD targets (used where the PD gains are nonzero).
+        Torques are clamped at the URDF effort limits. Returns a bool array, True for
+        robots that diverged this step (they keep their last good state).
+        """
+        if int(n_substeps) < 1:
+            raise ValueError(f"n_substeps must be ≥ 1, got {n_substeps}")
+        if tau is not None:
+            self.tau_ff[:] = self._check_joint_array(tau, "tau")
+        if q_target is not None:
+            self.q_target[:] = self._check_joint_array(q_target, "q_target")
+        run = simulate_parallel if self.parallel and self.num_robots > 1 else simulate_serial
+        m = self.model
+        run(
+            m.topology,
+            m.body_kin,
+            m.gravity,
+            self._groups,
+            self._group_sphere,
+            self._cp_local,
+            self._floor,
+            self.jparams,
+            INTEGRATORS[self.integrator],
+            self.dt,
+            int(n_substeps),
+            self.config.max_speed,
+            self.states,
+            self.tau_ff,
+            self.q_target,
+            self.push_wrench,
+            self.push_time,
+            self.time,
+            self._work,
+            self._ab,
+            self._scratch,
+            self._world,
+            self._fext,
+            self._tau,
+            self._armature,
+            self.applied_torque,
+            self.contact_force,
+            self._kbuf,
+            self._qbuf,
+            self.status,
+        )
+        return self.status != SIM_OK
+
+    def _report_contacts(self) -> None:
+        """Contact forces at the current states without stepping."""
+        m = self.model
+        saved = self.states.copy()
+        simulate_serial(
+            m.topology,
+            m.body_kin,
+            m.gravity,
+            self._groups,
+            self._group_sphere,
+            self._cp_local,
+            self._floor,
+            self.jparams,
+            0,
+            self.dt,
+            0,
+            self.config.max_speed,
+            self.states,
+            self.tau_ff,
+            self.q_target,
+            self.push_wrench,
+            self.push_time,
+            self.time,
+            self._work,
+            self._ab,
+            self._scratch,
+            self._world,
+            self._fext,
+            self._tau,
+            self._armature,
+            self.applied_torque,
+            self.contact_force,
+            self._kbuf,
+            self._qbuf,
+            self.status,
+        )
+        self.states[:] = saved
+
+    # -- measurements -------------------------------------------------------------
+    def foot_forces(self) -> Array:
+        """Total floor force on each foot, world frame: (N, nfeet, 3)."""
+        nf = len(self.contacts.frames)
+        out = np.zeros((self.num_robots, nf, 3))
+        for k in range(nf):
+            out[:, k] = self.contact_force[:, self.contacts.foot == k].sum(axis=1)
+        return out
+
+    def contact_positions(self) -> Array:
+        """World positions of the lowest point of every contact sphere, current states: (N, nc, 3)."""
+        body = self.contacts.body
+        R = self._world[:, body, :9].reshape(self.num_robots, -1, 3, 3)
+        p = self._world[:, body, 9:12]
+        out = np.einsum("nkij,kj->nki", R, self.contacts.local) + p
+        out[:, :, 2] -= self.contacts.radius
+        return out
+
+    def non_foot_contact(self) -> NDArray:
+        """True for robots where a link other than the feet touches the floor."""
+        return (self.contact_force[:, self.contacts.foot < 0, 2] > 0.0).any(axis=1)
+
+    def zmp(self) -> Array:
+        """ZMP = centre of pressure p = Σ f_z r / Σ f_z over the contact points (N, 3).
+
+        Rows of robots with no floor contact (Σ f_z = 0) are NaN-free zeros; see
+        :meth:`in_contact`.
+        """
+        fz = self.contact_force[:, :, 2]
+        total = fz.sum(axis=1)
+        r = self.contact_positions()
+        out = np.zeros((self.num_robots, 3))
+        ok = total > 0.0
+        out[ok] = np.einsum("nk,nki->ni", fz[ok], r[ok]) / total[ok, None]
+        return out
+
+    def in_contact(self) -> NDArray:
+        return self.contact_force[:, :, 2].sum(axis=1) > 0.0
+
+
+class Simulator:
+    """One robot: the API of :class:`BatchSimulator` with N = 1 and unbatched arrays.
+
+    ``step`` raises :class:`SimulationDiverged` (after restoring the last good state)
+    instead of returning a flag.
+    """
+
+    def __init__(
+        self,
+        model: Model | None = None,
+        *,
+        config: str | Path | dict | SimConfig | None = None,
+        dt: float | None = None,
+        integrator: str | None = None,
+    ) -> None:
+        self.batch = BatchSimulator(1, model, config=config, dt=dt, integrator=integrator, parallel=False)
+        self.model = self.batch.model
+        self.data = self.model.create_data()
+        self.contacts = self.batch.contacts
+        self.floor = self.batch.floor
+
+    dt = property(lambda self: self.batch.dt)
+    integrator = property(lambda self: self.batch.integrator)
+    state = property(lambda self: self.batch.states[0], doc="The flat state (module doc), a view.")
+    q = property(lambda self: self.batch.states[0, : self.model.nq])
+    v = property(lambda self: self.batch.states[0, self.model.nq : self.model.nq + self.model.nv])
+    time = property(lambda self: float(self.batch.time[0]))
+    contact_force = property(lambda self: self.batch.contact_force[0], doc="(nc, 3) world forces")
+    applied_torque = property(lambda self: self.batch.applied_torque[0], doc="motor torques of the last substep")
+
+    def reset(self, q: Array | None = None, v: Array | None = None) -> None:
+        self.batch.reset(q, v)
+
+    def standing_configuration(self) -> Array:
+        return self.batch.standing_configuration()
+
+    def set_pd_gains(self, kp: Array | float, kd: Array | float) -> None:
+        self.batch.set_pd_gains(kp, kd)
+
+    def push(self, body: str | int, force: Array, torque: Array = (0.0, 0.0, 0.0), duration: float = 0.1) -> None:
+        self.batch.push(body, force, torque, duration)
+
+    def step(self, tau: Array | None = None, n_substeps: int = 1, q_target: Array | None = None) -> None:
+        if tau is not None:
+            tau = np.asarray(tau, dtype=float)
+            if tau.shape != (self.model.njoints,):
+                raise ValueError(f"tau must have shape ({self.model.njoints},), got {tau.shape}")
+        if q_target is not None:
+            q_target = np.asarray(q_target, dtype=float)
+            if q_target.shape != (self.model.njoints,):
+                raise ValueError(f"q_target must have shape ({self.model.njoints},), got {q_target.shape}")
+        diverged = self.batch.step(tau, n_substeps, q_target)
+        if diverged[0]:
+            what = (
+                "diverged (non-finite or exploding state)"
+                if self.batch.status[0] == SIM_DIVERGED
+                else "hit a singular articulated inertia"
+            )
+            raise SimulationDiverged(f"simulation {what} at t = {self.time:.4f} s; the state is the last good one")
+
+    def foot_forces(self) -> Array:
+        return self.batch.foot_forces()[0]
+
+    def zmp(self) -> Array | None:
+        """Centre of pressure of the floor forces (paper Fig. 9's ZMP), or None off the floor."""
+        return self.batch.zmp()[0] if self.batch.in_contact()[0] else None
+
+    def contact_positions(self) -> Array:
+        return self.batch.contact_positions()[0]
+
+    def com(self) -> Array:
+        return center_of_mass(self.model, self.data, self.q).copy()
+
+    def kinetic_energy(self) -> float:
+        return kinetic_energy(self.model, self.data, self.q, self.v)
+
+    def potential_energy(self) -> float:
+        """Gravitational potential −Σ m_i gᵀ c_i (paper eq. 7)."""
+        return potential_energy(self.model, self.data, self.q)
+
+    def total_energy(self) -> float:
+        """Kinetic + gravitational (the floor's elastic energy is not included)."""
+        return self.kinetic_energy() + self.potential_energy()
+
+    def momentum(self) -> tuple[Array, Array]:
+        """Linear momentum and angular momentum about the world origin, world frame."""
+        return momentum(self.model, self.data, self.q, self.v)
+
+
+def _body_twists(model: Model, data, q: Array, v: Array) -> Array:
+    from .rnea import forward_velocity_pass
+
+    forward_velocity_pass(model.topology, model.body_kin, model.gravity, q, v, data.zero_v, data.body_work)
+    return data.body_work[:, W_V : W_V + 6]
+
+
+def kinetic_energy(model: Model, data, q: Array, v: Array) -> float:
+    """T = Σ ½ V_iᵀ G_i V_i over the body twists (= ½ vᵀ M v)."""
+    V = _body_twists(model, data, np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(v, dtype=float))
+    return float(0.5 * np.einsum("bi,bij,bj->", V, model.spatial_inertia, V))
+
+
+def momentum(model: Model, data, q: Array, v: Array) -> tuple[Array, Array]:
+    """(P, L): Σ of each body's momentum G_i V_i moved to the world frame (L about the origin)."""
+    q = np.ascontiguousarray(q, dtype=float)
+    V = _body_twists(model, data, q, np.ascontiguousarray(v, dtype=float)).copy()
+    forward_kinematics(model, data, q)
+    P = np.zeros(3)
+    L = np.zeros(3)
+    for i in range(model.nbodies):
+        h = model.spatial_inertia[i] @ V[i]
+        R, p = data.oMi[i, :3, :3], data.oMi[i, :3, 3]
+        Pw = R @ h[:3]
+        P += Pw
+        L += R @ h[3:] + np.cross(p, Pw)
+    return P, L
+
+
+__all__ = ["BatchSimulator", "SimConfig", "SimulationDiverged", "Simulator", "kinetic_energy", "momentum"]
