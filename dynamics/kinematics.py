@@ -112,7 +112,7 @@ def _adjoint_apply(g: np.ndarray, xi: np.ndarray, out: np.ndarray) -> None:
 
 
 @njit(cache=True)
-def _poe_kernel(topology, twist_home, home_pose, frame_parent, frame_placement, q, poe, oMi,
+def poe_kernel(topology, twist_home, home_pose, frame_parent, frame_placement, q, poe, oMi,
                 joint_twists, oMf, exp_work):
     """Paper eq. 8 for every body, then every frame: oMf = oMi[body] · placement."""
     if not all_finite(q):
@@ -149,7 +149,7 @@ def forward_kinematics(model: Model, data: Data, q: Array) -> Array:
     Returns ``data.oMi``.
     """
     q = check_vector(q, model.nq, "q")
-    status = _poe_kernel(model.topology, model.twist_home, model.home_pose, model.frame_parent,
+    status = poe_kernel(model.topology, model.twist_home, model.home_pose, model.frame_parent,
                          model.frame_placement, q, data.poe, data.oMi, data.joint_twists,
                          data.oMf, data.exp_work)
     raise_status(status, ("q",))
@@ -203,7 +203,7 @@ def body_jacobian(model: Model, data: Data, q: Array, frame: str | int) -> Array
 
 
 @njit(cache=True)
-def _com_kernel(topology, body_kin, oMi, subtree, com):
+def com_kernel(topology, body_kin, oMi, subtree, com):
     """Subtree masses and mass-weighted world COGs (backward pass), whole-body COG."""
     nb = topology.shape[0]
     for i in range(nb):
@@ -223,7 +223,7 @@ def _com_kernel(topology, body_kin, oMi, subtree, com):
 
 
 @njit(cache=True)
-def _jcom_kernel(topology, oMi, joint_twists, subtree, Jcom):
+def jcom_kernel(topology, oMi, joint_twists, subtree, Jcom):
     """COG Jacobian: column j = (m_sub v'_j + ω'_j × (m c)_sub) / M for ξ'_j = (v'_j, ω'_j)."""
     nb = topology.shape[0]
     M = subtree[0, 0]
@@ -252,12 +252,64 @@ def _jcom_kernel(topology, oMi, joint_twists, subtree, Jcom):
 def center_of_mass(model: Model, data: Data, q: Array) -> Array:
     """Whole-body COG in the world, ``Σ m_i c_i / Σ m_i`` (``data.com``, 3)."""
     forward_kinematics(model, data, q)
-    _com_kernel(model.topology, model.body_kin, data.oMi, data.subtree, data.com)
+    com_kernel(model.topology, model.body_kin, data.oMi, data.subtree, data.com)
     return data.com
 
 
 def jacobian_center_of_mass(model: Model, data: Data, q: Array) -> Array:
     """COG Jacobian (``data.Jcom``, 3 × nv): ċ = Jcom v. Also updates ``data.com``."""
     center_of_mass(model, data, q)
-    _jcom_kernel(model.topology, data.oMi, data.joint_twists, data.subtree, data.Jcom)
+    jcom_kernel(model.topology, data.oMi, data.joint_twists, data.subtree, data.Jcom)
     return data.Jcom
+
+
+@njit(cache=True)
+def frame_jacobian_world_aligned(topology, frame_parent, oMf, oMi, joint_twists, fid, J):
+    """J (6 × nv) of frame ``fid`` in world-aligned axes at the frame origin (Pinocchio's
+    ``LOCAL_WORLD_ALIGNED``): rows 0–2 the world velocity of the origin p, rows 3–5 the world
+    angular velocity. From the current twists ξ'_j = (v'_j, ω'_j) (paper eq. 4): column j is
+    (v'_j + ω'_j × p, ω'_j) for the joints on the path, zero elsewhere. Needs
+    ``forward_kinematics`` (or its kernel) first.
+    """
+    nv = J.shape[1]
+    for r in range(6):
+        for c in range(nv):
+            J[r, c] = 0.0
+    px, py, pz = oMf[fid, 0, 3], oMf[fid, 1, 3], oMf[fid, 2, 3]
+    bx, by, bz = oMi[0, 0, 3], oMi[0, 1, 3], oMi[0, 2, 3]
+    dx, dy, dz = px - bx, py - by, pz - bz
+    for k in range(3):
+        ex, ey, ez = oMi[0, 0, k], oMi[0, 1, k], oMi[0, 2, k]
+        J[0, k] = ex
+        J[1, k] = ey
+        J[2, k] = ez
+        # base angular velocity R e_k moves p by (R e_k) × (p − p_b)
+        J[0, 3 + k] = ey * dz - ez * dy
+        J[1, 3 + k] = ez * dx - ex * dz
+        J[2, 3 + k] = ex * dy - ey * dx
+        J[3, 3 + k] = ex
+        J[4, 3 + k] = ey
+        J[5, 3 + k] = ez
+    b = frame_parent[fid]
+    while b > 0:
+        j = topology[b, TOPO_IV]
+        vx, vy, vz = joint_twists[b, 0], joint_twists[b, 1], joint_twists[b, 2]
+        wx, wy, wz = joint_twists[b, 3], joint_twists[b, 4], joint_twists[b, 5]
+        J[0, j] = vx + wy * pz - wz * py
+        J[1, j] = vy + wz * px - wx * pz
+        J[2, j] = vz + wx * py - wy * px
+        J[3, j] = wx
+        J[4, j] = wy
+        J[5, j] = wz
+        b = topology[b, TOPO_PARENT]
+
+
+def frame_jacobian(model: Model, data: Data, q: Array, frame: str | int) -> Array:
+    """Frame Jacobian in world-aligned axes at the frame origin (6 × nv, ``data.J``):
+    ``[ṗ; ω] = J v`` with ṗ the world velocity of the frame origin and ω its world angular
+    velocity (Pinocchio's ``LOCAL_WORLD_ALIGNED``)."""
+    fid = model.frame_id(frame) if isinstance(frame, str) else int(frame)
+    forward_kinematics(model, data, q)
+    frame_jacobian_world_aligned(model.topology, model.frame_parent, data.oMf, data.oMi, data.joint_twists, fid,
+                                 data.J)
+    return data.J

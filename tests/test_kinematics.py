@@ -58,6 +58,20 @@ def test_body_jacobian_matches_pinocchio_local_frame_jacobian(rh1_pin) -> None:
             assert rel_err(Jb, np.asarray(Jp)[:, p.perm_v]) <= 1e-9, name
 
 
+def test_world_aligned_frame_jacobian_matches_pinocchio(rh1_pin) -> None:
+    p = rh1_pin
+    rng = np.random.default_rng(16)
+    for _ in range(20):
+        q, _, _ = random_state(p.model, rng)
+        qp = p.q_to_pin(q)
+        pin.computeJointJacobians(p.pmodel, p.pdata, qp)
+        pin.updateFramePlacements(p.pmodel, p.pdata)
+        for name in ("l_sole", "r_sole", "head"):
+            J = dyn.frame_jacobian(p.model, p.data, q, name)
+            Jp = pin.getFrameJacobian(p.pmodel, p.pdata, p.pmodel.getFrameId(name), pin.LOCAL_WORLD_ALIGNED)
+            assert rel_err(J, np.asarray(Jp)[:, p.perm_v]) <= 1e-9, name
+
+
 def _twist_fd(model, data, q, frame, eps=1e-6):
     """Central differences of the frame pose along every tangent direction of q.
 
