@@ -103,8 +103,9 @@ def standing_sim(integrator: str) -> dyn.Simulator:
 def batch_throughput(n: int, seconds: float) -> float:
     batch = dyn.BatchSimulator(n)
     batch.set_pd_gains(300.0, 15.0)
-    batch.step(None, 10)
-    steps = round(seconds / batch.dt / 20)
+    batch.step(None, 20)  # warm up the thread pool
+    batch.step(None, 20)
+    steps = max(5, round(seconds / (batch.dt * 20)))  # seconds simulated per robot
     t0 = time.perf_counter()
     for _ in range(steps):
         batch.step(None, 20)  # 50 Hz control, 20 substeps per call
