@@ -1,0 +1,238 @@
+"""The scripted ZMP-gait controller: the reference of Kajita's preview control, played on the
+simulated Rh-1 with joint PD, contact-consistent inverse-dynamics feed-forward and a COG–ZMP
+balance stabiliser.
+
+Per control period (the gait's dt, 5 ms; the PD itself runs inside every 1 ms substep):
+
+1. **Feed-forward** — the torques that make the reference motion happen with the floor
+   carrying the robot: M(q) a + h(q, v) = Sᵀ τ + Σ_f J_fᵀ F_f (the floating-base equation of
+   ``dynamics``; J_f the world-aligned sole Jacobians of paper eq. 4). The base rows fix the
+   total contact wrench; in double support it is shared between the feet in proportion to
+   where the reference ZMP lies between them; the joint rows then give τ. Precomputed for
+   the whole gait.
+2. **Stabiliser** — body-position COG–ZMP feedback, the position-controlled form of Choi et
+   al. (2007, "Posture/walking control for humanoid robot based on kinematic resolution of
+   CoM Jacobian with embedded motion") and of Kajita et al. (2010, "Biped walking
+   stabilization based on linear inverted pendulum tracking"): the pelvis target moves
+   horizontally by Δ = k_c (c_ref − c) + k_z (p − p_ref), low-pass filtered, where p is the
+   measured ZMP (centre of pressure of the contact forces) and c the measured COG. Moving the
+   pelvis toward the side where the ZMP overshoots shifts the centre of pressure back within a
+   few milliseconds (the stiff legs act on the feet), and the COG term removes drift. Each leg
+   realises the move by Δθ = J_leg⁻¹ (−Δ, 0) — its sole moves by −Δ relative to the pelvis —
+   with J_leg the leg's 6 × 6 block of the sole Jacobian at the reference posture.
+3. **Joint PD** on the (corrected) reference angles taken ``lead`` (20 ms) ahead of the clock,
+   which compensates the PD's tracking lag; torques clamped at the URDF efforts.
+
+Gains (``ScriptedGains``) were tuned on the default 20-step gait and hold on turning, shorter,
+longer, wider and faster gaits (``agents/walk.py`` prints the numbers).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+import dynamics as dyn
+from dynamics.kinematics import frame_jacobian_world_aligned
+from rh1_env.gait.reference import ReferenceGait
+
+Array = NDArray[np.float64]
+
+
+@dataclass
+class ScriptedGains:
+    """Gains of the scripted controller (SI units)."""
+
+    kp_leg: float = 2000.0  # N·m/rad
+    kd_leg: float = 40.0  # N·m·s/rad
+    kp_upper: float = 300.0  # arms and waist
+    kd_upper: float = 6.0
+    feedforward: bool = True
+    stabilizer: bool = True
+    k_com: float = 0.5  # pelvis shift per metre of COG error
+    k_zmp: float = 0.3  # pelvis shift per metre of ZMP error
+    leak: float = 20.0  # 1/s: bandwidth of the low-pass filter on the shift
+    lead: float = 0.02  # s: joint targets taken this far ahead of the clock (compensates the PD lag)
+
+
+def contact_consistent_feedforward(model: dyn.Model, ref: ReferenceGait) -> Array:
+    """τ_ff (T, njoints): inverse dynamics of the reference with the floor carrying the robot.
+
+    Solves the base rows of M a + h = Sᵀ τ + Σ J_fᵀ F_f for the contact wrenches (one foot in
+    single support; both in double support, shared in proportion to where the reference ZMP
+    lies between the soles), then the joint rows for τ (module doc). J_f are the sole
+    Jacobians in world-aligned axes, F_f = (force, torque about the sole) in world axes.
+    """
+    data = model.create_data()
+    fl, fr = model.frame_id("l_sole"), model.frame_id("r_sole")
+    Jl, Jr = np.zeros((6, model.nv)), np.zeros((6, model.nv))
+    out = np.zeros((len(ref), model.njoints))
+    for k in range(len(ref)):
+        q = ref.q[k]
+        # RNEA gives M a + h in one pass; its FK (POE) feeds the Jacobians.
+        b = dyn.rnea(model, data, q, ref.v[k], ref.a[k]).copy()
+        dyn.forward_kinematics(model, data, q)
+        frame_jacobian_world_aligned(model.topology, model.frame_parent, data.oMf, data.oMi, data.joint_twists, fl, Jl)
+        frame_jacobian_world_aligned(model.topology, model.frame_parent, data.oMf, data.oMi, data.joint_twists, fr, Jr)
+        cl, cr = ref.contact[k]
+        if cl and cr:
+            pl, pr = ref.left[k, :2], ref.right[k, :2]
+            d = pr - pl
+            alpha = float(np.clip(np.dot(ref.zmp[k] - pl, d) / max(np.dot(d, d), 1e-12), 0.0, 1.0))
+            # The total wrench W (about the left sole, world axes) is shared (1 − α) left, α right;
+            # the right share is moved to the right sole: same force, τ_r = τ_l + (p_l − p_r) × f.
+            X = np.eye(6)
+            X[3:, :3] = dyn.lie.hat3(data.oMf[fl, :3, 3] - data.oMf[fr, :3, 3])
+            W = np.linalg.solve((1 - alpha) * Jl[:, :6].T + alpha * Jr[:, :6].T @ X, b[:6])
+            out[k] = b[6:] - (1 - alpha) * (Jl[:, 6:].T @ W) - alpha * (Jr[:, 6:].T @ (X @ W))
+        else:
+            J = Jl if cl else Jr
+            out[k] = b[6:] - J[:, 6:].T @ np.linalg.solve(J[:, :6].T, b[:6])
+    return out
+
+
+class ScriptedZMPController:
+    """Plays a :class:`ReferenceGait` on a :class:`dynamics.Simulator` (module doc)."""
+
+    def __init__(self, sim: dyn.Simulator, ref: ReferenceGait, gains: ScriptedGains | None = None) -> None:
+        self.sim = sim
+        self.ref = ref
+        self.gains = ScriptedGains() if gains is None else gains
+        m = sim.model
+        self.model = m
+        leg = np.array(["hip" in n or "knee" in n or "ankle" in n for n in m.joint_names])
+        g = self.gains
+        sim.set_pd_gains(np.where(leg, g.kp_leg, g.kp_upper), np.where(leg, g.kd_leg, g.kd_upper))
+        self.tau_ff = contact_consistent_feedforward(m, ref) if g.feedforward else np.zeros((len(ref), m.njoints))
+        self.substeps = max(1, round(ref.dt / sim.dt))
+        legs = ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch", "ankle_roll")
+        self._leg_idx = {s: np.array([m.joint_id(f"{s}_{j}") for j in legs]) for s in "lr"}
+        self._leg_cols = {s: 6 + self._leg_idx[s] for s in "lr"}
+        self._data = m.create_data()
+        self.shift = np.zeros(2)  # the stabiliser's filtered pelvis shift (m)
+
+    def reset_simulator(self) -> None:
+        """Put the robot at the start of the reference (its first sample), resting on the floor."""
+        q = self.ref.q[0].copy()
+        sim = self.sim
+        sim.reset(q)
+        sole_z = min(sim.contact_positions()[:, 2])
+        sink = self.model.total_mass * 9.81 / (8 * sim.floor.stiffness)
+        q[2] -= sole_z + sink
+        sim.reset(q)
+
+    def _leg_jacobians(self, k: int) -> list[Array]:
+        """For each leg: the 6 × 6 map from its joint rates to its sole twist relative to the
+        pelvis (world-aligned axes at the sole, paper eq. 4), at the reference configuration."""
+        out = []
+        for side in "lr":
+            J = dyn.frame_jacobian(self.model, self._data, self.ref.q[k], f"{side}_sole")
+            out.append(J[:, self._leg_cols[side]].copy())
+        return out
+
+    def stabilize(self, k: int, q_target: Array) -> None:
+        """COG–ZMP feedback through the legs (module doc): the pelvis target is moved horizontally
+        by Δ = k_c (c_ref − c) + k_z (p − p_ref), low-pass filtered; each leg makes the move
+        by Δθ = J_leg⁻¹ (−Δ, 0) (its sole moves by −Δ relative to the pelvis)."""
+        g, sim, dt = self.gains, self.sim, self.ref.dt
+        c = sim.com()[:2]
+        z = sim.zmp()
+        target = g.k_com * (self.ref.com[k, :2] - c)
+        if z is not None:
+            target += g.k_zmp * (z[:2] - self.ref.zmp[k])
+        a = min(1.0, dt * g.leak)
+        self.shift += a * (target - self.shift)
+        if not np.any(self.shift):
+            return
+        twist = np.zeros(6)
+        twist[:2] = -self.shift
+        for side, J in zip("lr", self._leg_jacobians(k), strict=True):
+            q_target[self._leg_idx[side]] += np.linalg.solve(J, twist)
+
+    def step(self) -> None:
+        """One control period: targets and feed-forward at the current time, then the substeps."""
+        k = self.ref.index(self.sim.time)
+        q_target = self.ref.q[self.ref.index(self.sim.time + self.gains.lead), 7:].copy()
+        if self.gains.stabilizer:
+            self.stabilize(k, q_target)
+        self.sim.step(self.tau_ff[k], n_substeps=self.substeps, q_target=q_target)
+
+    def run(self, duration: float | None = None) -> dict:
+        """Play the gait (or ``duration`` seconds); returns logged arrays."""
+        T = self.ref.duration if duration is None else duration
+        n = round(T / self.ref.dt)
+        log = {k: [] for k in ("t", "q", "com", "zmp", "zmp_valid", "foot_fz")}
+        diverged = False
+        for _ in range(n):
+            try:
+                self.step()
+            except dyn.SimulationDiverged:
+                diverged = True
+                break
+            sim = self.sim
+            z = sim.zmp()
+            log["t"].append(sim.time)
+            log["q"].append(sim.q.copy())
+            log["com"].append(sim.com())
+            log["zmp"].append(np.zeros(3) if z is None else z)
+            log["zmp_valid"].append(z is not None)
+            log["foot_fz"].append(sim.foot_forces()[:, 2].copy())
+        out = {k: np.array(v) for k, v in log.items()}
+        out["diverged"] = diverged
+        return out
+
+
+@dataclass(frozen=True)
+class WalkMetrics:
+    """How well a played gait went (paper Fig. 9's criteria)."""
+
+    distance: float  # m, pelvis travel in the horizontal plane
+    reference_distance: float  # m
+    final_yaw: float  # rad, pelvis heading at the end
+    fell: bool  # the pelvis dropped below 0.4 m or the simulation diverged
+    zmp_in_support: float  # fraction of single-support samples with the ZMP inside the support polygon
+    zmp_rms: float  # m, ZMP tracking error (samples with floor contact)
+    com_rms: float  # m, horizontal COG tracking error
+    speed: float  # m/s, mean over the walking part
+
+    def summary(self) -> str:
+        return (
+            f"distance {self.distance:.3f} m (reference {self.reference_distance:.3f} m), "
+            f"speed {self.speed:.3f} m/s, final yaw {np.degrees(self.final_yaw):.1f}°, "
+            f"{'FELL' if self.fell else 'no fall'}, ZMP in support polygon "
+            f"{100 * self.zmp_in_support:.1f} % of single support, ZMP RMS {100 * self.zmp_rms:.2f} cm, "
+            f"COG RMS {100 * self.com_rms:.2f} cm"
+        )
+
+
+def evaluate_walk(ref: ReferenceGait, log: dict) -> WalkMetrics:
+    """Metrics of a :meth:`ScriptedZMPController.run` log against its reference."""
+    from rh1_env.gait.footsteps import points_in_convex_polygon
+
+    idx = np.array([ref.index(t) for t in log["t"]])
+    valid = log["zmp_valid"]
+    zmp = log["zmp"][:, :2]
+    e_zmp = zmp - ref.zmp[idx]
+    e_com = log["com"][:, :2] - ref.com[idx, :2]
+    single = (ref.phase[idx] != 0) & valid
+    inside = np.array(
+        [
+            len(ref.support_polygon(k)) >= 3 and bool(points_in_convex_polygon(z[None], ref.support_polygon(k))[0])
+            for k, z in zip(idx, zmp, strict=True)
+        ]
+    )
+    q = log["q"]
+    travel = float(np.linalg.norm(q[-1, :2] - q[0, :2]))
+    walking = ref.params.duration - ref.params.t_start - ref.params.t_end
+    return WalkMetrics(
+        distance=travel,
+        reference_distance=float(np.linalg.norm(ref.q[-1, :2] - ref.q[0, :2])),
+        final_yaw=float(2.0 * np.arctan2(q[-1, 5], q[-1, 6])),
+        fell=bool(log.get("diverged", False) or q[:, 2].min() < 0.4),
+        zmp_in_support=float(inside[single].mean()) if single.any() else 0.0,
+        zmp_rms=float(np.sqrt((e_zmp[valid] ** 2).sum(axis=1).mean())),
+        com_rms=float(np.sqrt((e_com**2).sum(axis=1).mean())),
+        speed=travel / walking,
+    )
