@@ -49,13 +49,19 @@ from .contact import (
 )
 from .crba import crba
 from .integrators import dexpinv_into, integrate_into
-from .kinematics import center_of_mass, forward_kinematics
+from .kinematics import forward_kinematics
 from .lagrangian import potential_energy
 from .model import KIN_H, KIN_MASS, Model, rh1_model
 
 Array = NDArray[np.float64]
 
 INTEGRATORS = {"euler": 0, "rk4": 1}
+
+# Layout of BatchSimulator.measurements (per robot).
+MEAS_COM = 0  # 3
+MEAS_ZMP = 3  # 3
+MEAS_FZ = 6  # 1: Σ f_z
+MEAS_FEET = 7  # 3 per foot: total floor force, then 4 per foot: sole (x, y, z, yaw)
 
 SIM_OK = 0
 SIM_SINGULAR = 5
@@ -321,6 +327,71 @@ def _healthy(q: np.ndarray, v: np.ndarray, max_speed: float) -> bool:
 
 
 @njit(cache=True)
+def measure(body_kin, groups, cp_local, cp_foot, foot_frames, world, cforce, out):
+    """Measurements at the reported state into out (``MEAS_*`` layout): whole-body COG; ZMP as the
+    centre of pressure Σ f_z p / Σ f_z over the contact spheres' lowest points (paper §V, Fig. 9);
+    Σ f_z; the total floor force on each foot; each sole frame's pose (x, y, z, yaw)."""
+    nb = body_kin.shape[0]
+    mt = 0.0
+    cx = cy = cz = 0.0
+    for b in range(nb):
+        m = body_kin[b, KIN_MASS]
+        if m <= 0.0:
+            continue
+        R = world[b]
+        hx, hy, hz = body_kin[b, KIN_H], body_kin[b, KIN_H + 1], body_kin[b, KIN_H + 2]
+        cx += R[0] * hx + R[1] * hy + R[2] * hz + m * R[9]
+        cy += R[3] * hx + R[4] * hy + R[5] * hz + m * R[10]
+        cz += R[6] * hx + R[7] * hy + R[8] * hz + m * R[11]
+        mt += m
+    out[0] = cx / mt
+    out[1] = cy / mt
+    out[2] = cz / mt
+    nf = foot_frames.shape[0]
+    for k in range(3 * nf):
+        out[MEAS_FEET + k] = 0.0
+    fzs = 0.0
+    zx = zy = zz = 0.0
+    for g in range(groups.shape[0]):
+        b = groups[g, 0]
+        R = world[b]
+        for c in range(groups[g, 1], groups[g, 2]):
+            fz = cforce[c, 2]
+            if fz <= 0.0:
+                continue
+            rho = cp_local[c, 3]
+            rx = cp_local[c, 0] - rho * R[6]
+            ry = cp_local[c, 1] - rho * R[7]
+            rz = cp_local[c, 2] - rho * R[8]
+            zx += fz * (R[0] * rx + R[1] * ry + R[2] * rz + R[9])
+            zy += fz * (R[3] * rx + R[4] * ry + R[5] * rz + R[10])
+            zz += fz * (R[6] * rx + R[7] * ry + R[8] * rz + R[11])
+            fzs += fz
+            f = cp_foot[c]
+            if f >= 0:
+                for k in range(3):
+                    out[MEAS_FEET + 3 * f + k] += cforce[c, k]
+    out[MEAS_FZ] = fzs
+    if fzs > 0.0:
+        out[3] = zx / fzs
+        out[4] = zy / fzs
+        out[5] = zz / fzs
+    else:
+        out[3] = out[4] = out[5] = 0.0
+    o = MEAS_FEET + 3 * nf
+    for f in range(nf):
+        b = int(foot_frames[f, 0])
+        R = world[b]
+        T = foot_frames[f]
+        for r in range(3):
+            out[o + 4 * f + r] = R[3 * r] * T[10] + R[3 * r + 1] * T[11] + R[3 * r + 2] * T[12] + R[9 + r]
+        # yaw of the sole frame: R_body · R_frame, first column
+        c0 = R[0] * T[1] + R[1] * T[4] + R[2] * T[7]
+        c1 = R[3] * T[1] + R[4] * T[4] + R[5] * T[7]
+        out[o + 4 * f + 3] = math.atan2(c1, c0)
+
+
+@njit(cache=True)
 def simulate_robot(
     r,
     topology,
@@ -336,8 +407,8 @@ def simulate_robot(
     n_sub,
     max_speed,
     states,
-    tau_ff,
-    q_target,
+    tau_seq,
+    target_seq,
     push,
     push_time,
     sim_time,
@@ -353,6 +424,9 @@ def simulate_robot(
     kbuf,
     qbuf,
     status,
+    cp_foot,
+    foot_frames,
+    meas,
 ):
     """n_sub substeps of robot r (the whole pipeline, module doc); status[r] says how it ended."""
     nq = 7 + jparams.shape[0]
@@ -363,8 +437,12 @@ def simulate_robot(
     q0 = state[:nq]
     v0 = state[nq : nq + nv]
     status[r] = SIM_OK
-    for _ in range(n_sub):
+    chunks = tau_seq.shape[0]
+    for sub in range(n_sub):
         pushing = push_time[r] > 0.0
+        chunk = sub * chunks // n_sub
+        tau_ff = tau_seq[chunk]
+        q_target = target_seq[chunk]
         if integrator == 0:
             st = _acceleration(
                 r,
@@ -479,6 +557,7 @@ def simulate_robot(
     contact_wrenches(
         groups, group_sphere, cp_local, floor, world[r], work[r], states[r, nq + nv :], False, fe, cforce[r]
     )
+    measure(body_kin, groups, cp_local, cp_foot, foot_frames, world[r], cforce[r], meas[r])
 
 
 @njit(cache=True)
@@ -496,8 +575,8 @@ def simulate_serial(
     n_sub,
     max_speed,
     states,
-    tau_ff,
-    q_target,
+    tau_seq,
+    target_seq,
     push,
     push_time,
     sim_time,
@@ -513,6 +592,9 @@ def simulate_serial(
     kbuf,
     qbuf,
     status,
+    cp_foot,
+    foot_frames,
+    meas,
 ):
     for r in range(states.shape[0]):
         simulate_robot(
@@ -530,8 +612,8 @@ def simulate_serial(
             n_sub,
             max_speed,
             states,
-            tau_ff,
-            q_target,
+            tau_seq,
+            target_seq,
             push,
             push_time,
             sim_time,
@@ -547,6 +629,9 @@ def simulate_serial(
             kbuf,
             qbuf,
             status,
+            cp_foot,
+            foot_frames,
+            meas,
         )
 
 
@@ -565,8 +650,8 @@ def simulate_parallel(
     n_sub,
     max_speed,
     states,
-    tau_ff,
-    q_target,
+    tau_seq,
+    target_seq,
     push,
     push_time,
     sim_time,
@@ -582,6 +667,9 @@ def simulate_parallel(
     kbuf,
     qbuf,
     status,
+    cp_foot,
+    foot_frames,
+    meas,
 ):
     for r in prange(states.shape[0]):
         simulate_robot(
@@ -599,8 +687,8 @@ def simulate_parallel(
             n_sub,
             max_speed,
             states,
-            tau_ff,
-            q_target,
+            tau_seq,
+            target_seq,
             push,
             push_time,
             sim_time,
@@ -616,6 +704,9 @@ def simulate_parallel(
             kbuf,
             qbuf,
             status,
+            cp_foot,
+            foot_frames,
+            meas,
         )
 
 
@@ -736,6 +827,15 @@ class BatchSimulator:
         self._groups = np.ascontiguousarray(np.stack([cp.group_body, cp.group_start[:-1], cp.group_start[1:]], 1))
         self._group_sphere = np.ascontiguousarray(np.hstack([cp.group_center, cp.group_radius[:, None]]))
         self._cp_local = np.ascontiguousarray(np.hstack([cp.local, cp.radius[:, None]]))
+        self._cp_foot = np.ascontiguousarray(cp.foot)
+        nf = len(cp.frames)
+        self._foot_frames = np.zeros((nf, 13))
+        for k, name in enumerate(cp.frames):
+            fid = m.frame_id(name)
+            T = m.frame_placement[fid]
+            self._foot_frames[k] = np.concatenate([[m.frame_parent[fid]], T[:3, :3].ravel(), T[:3, 3]])
+        # Per-robot measurements at the reported state (MEAS_* layout), written by every step.
+        self.measurements = np.zeros((n, MEAS_FEET + 7 * nf))
         self.reset()
 
     # -- state ----------------------------------------------------------------
@@ -784,6 +884,30 @@ class BatchSimulator:
         self.q_target[:] = self.states[:, 7 : m.nq]
         self._report_contacts()
 
+    def reset_robot(self, k: int, q: Array, v: Array | None = None) -> None:
+        """Robot k alone to (q, v); the others keep their states (their reported contact forces
+        are recomputed at the same states, so they do not change)."""
+        m = self.model
+        q = np.asarray(q, dtype=float)
+        v = np.zeros(m.nv) if v is None else np.asarray(v, dtype=float)
+        if q.shape != (m.nq,) or v.shape != (m.nv,):
+            raise ValueError(f"reset_robot: q must have shape ({m.nq},) and v ({m.nv},), got {q.shape}, {v.shape}")
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            raise ValueError("reset_robot: q and v must be finite")
+        self.states[k] = 0.0
+        self.states[k, : m.nq] = q
+        self.states[k, 3:7] /= np.linalg.norm(self.states[k, 3:7])
+        self.states[k, m.nq : m.nq + m.nv] = v
+        self.time[k] = 0.0
+        self.push_wrench[k] = 0.0
+        self.push_time[k] = 0.0
+        self.tau_ff[k] = 0.0
+        self.q_target[k] = self.states[k, 7 : m.nq]
+        status = self.status.copy()
+        self._report_contacts()
+        self.status[:] = status
+        self.status[k] = SIM_OK
+
     def set_pd_gains(self, kp: Array | float, kd: Array | float) -> None:
         """Joint PD gains (N·m/rad, N·m·s/rad), per joint or one for all; 0 disables PD."""
         kp = np.broadcast_to(np.asarray(kp, dtype=float), (self.model.njoints,))
@@ -825,20 +949,53 @@ class BatchSimulator:
             raise ValueError(f"{name} contains NaN or inf")
         return a
 
+    def _check_sequence(self, x, name: str, n_substeps: int) -> Array:
+        a = np.ascontiguousarray(x, dtype=float)
+        K = a.shape[0]
+        if a.shape[1:] != (self.num_robots, self.model.njoints) or not 1 <= K <= n_substeps:
+            raise ValueError(
+                f"{name} as a sequence must have shape (K, {self.num_robots}, {self.model.njoints}) "
+                f"with 1 ≤ K ≤ n_substeps, got {a.shape}"
+            )
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name} contains NaN or inf")
+        return a
+
     def step(self, tau: Array | None = None, n_substeps: int = 1, q_target: Array | None = None) -> NDArray:
         """Advance every robot by n_substeps × dt.
 
         ``tau`` (N × njoints, or njoints for all): feed-forward joint torques, held over
-        the substeps; ``q_target``: PD targets (used where the PD gains are nonzero).
+        the substeps; ``q_target``: PD targets (used where the PD gains are nonzero). Either may
+        also be a sequence (K, N, njoints): chunk c drives substeps [c·n/K, (c+1)·n/K), so a
+        control step can follow a reference between its samples in one compiled call.
         Torques are clamped at the URDF effort limits. Returns a bool array, True for
         robots that diverged this step (they keep their last good state).
         """
         if int(n_substeps) < 1:
             raise ValueError(f"n_substeps must be ≥ 1, got {n_substeps}")
+        tau_seq = target_seq = None
         if tau is not None:
-            self.tau_ff[:] = self._check_joint_array(tau, "tau")
+            if np.ndim(tau) == 3:
+                tau_seq = self._check_sequence(tau, "tau", n_substeps)
+                self.tau_ff[:] = tau_seq[-1]
+            else:
+                self.tau_ff[:] = self._check_joint_array(tau, "tau")
         if q_target is not None:
-            self.q_target[:] = self._check_joint_array(q_target, "q_target")
+            if np.ndim(q_target) == 3:
+                target_seq = self._check_sequence(q_target, "q_target", n_substeps)
+                self.q_target[:] = target_seq[-1]
+            else:
+                self.q_target[:] = self._check_joint_array(q_target, "q_target")
+        if tau_seq is None:
+            tau_seq = self.tau_ff[None] if target_seq is None else np.broadcast_to(self.tau_ff, target_seq.shape).copy()
+        if target_seq is None:
+            target_seq = (
+                np.broadcast_to(self.q_target, tau_seq.shape).copy() if tau_seq.shape[0] > 1 else self.q_target[None]
+            )
+        if tau_seq.shape != target_seq.shape:
+            raise ValueError(
+                f"tau and q_target sequences must have the same shape, got {tau_seq.shape}, {target_seq.shape}"
+            )
         run = simulate_parallel if self.parallel and self.num_robots > 1 else simulate_serial
         m = self.model
         run(
@@ -855,8 +1012,8 @@ class BatchSimulator:
             int(n_substeps),
             self.config.max_speed,
             self.states,
-            self.tau_ff,
-            self.q_target,
+            tau_seq,
+            target_seq,
             self.push_wrench,
             self.push_time,
             self.time,
@@ -872,6 +1029,9 @@ class BatchSimulator:
             self._kbuf,
             self._qbuf,
             self.status,
+            self._cp_foot,
+            self._foot_frames,
+            self.measurements,
         )
         return self.status != SIM_OK
 
@@ -893,8 +1053,8 @@ class BatchSimulator:
             0,
             self.config.max_speed,
             self.states,
-            self.tau_ff,
-            self.q_target,
+            self.tau_ff[None],
+            self.q_target[None],
             self.push_wrench,
             self.push_time,
             self.time,
@@ -910,6 +1070,9 @@ class BatchSimulator:
             self._kbuf,
             self._qbuf,
             self.status,
+            self._cp_foot,
+            self._foot_frames,
+            self.measurements,
         )
         self.states[:] = saved
 
@@ -917,10 +1080,16 @@ class BatchSimulator:
     def foot_forces(self) -> Array:
         """Total floor force on each foot, world frame: (N, nfeet, 3)."""
         nf = len(self.contacts.frames)
-        out = np.zeros((self.num_robots, nf, 3))
-        for k in range(nf):
-            out[:, k] = self.contact_force[:, self.contacts.foot == k].sum(axis=1)
-        return out
+        return self.measurements[:, MEAS_FEET : MEAS_FEET + 3 * nf].reshape(self.num_robots, nf, 3)
+
+    def sole_poses(self) -> Array:
+        """Each sole frame's (x, y, z, yaw) in the world: (N, nfeet, 4)."""
+        nf = len(self.contacts.frames)
+        return self.measurements[:, MEAS_FEET + 3 * nf :].reshape(self.num_robots, nf, 4)
+
+    def com(self) -> Array:
+        """Whole-body COG in the world: (N, 3)."""
+        return self.measurements[:, MEAS_COM : MEAS_COM + 3]
 
     def contact_positions(self) -> Array:
         """World positions of the lowest point of every contact sphere, current states: (N, nc, 3)."""
@@ -941,16 +1110,10 @@ class BatchSimulator:
         Rows of robots with no floor contact (Σ f_z = 0) are NaN-free zeros; see
         :meth:`in_contact`.
         """
-        fz = self.contact_force[:, :, 2]
-        total = fz.sum(axis=1)
-        r = self.contact_positions()
-        out = np.zeros((self.num_robots, 3))
-        ok = total > 0.0
-        out[ok] = np.einsum("nk,nki->ni", fz[ok], r[ok]) / total[ok, None]
-        return out
+        return self.measurements[:, MEAS_ZMP : MEAS_ZMP + 3]
 
     def in_contact(self) -> NDArray:
-        return self.contact_force[:, :, 2].sum(axis=1) > 0.0
+        return self.measurements[:, MEAS_FZ] > 0.0
 
 
 class Simulator:
@@ -1014,17 +1177,18 @@ class Simulator:
             raise SimulationDiverged(f"simulation {what} at t = {self.time:.4f} s; the state is the last good one")
 
     def foot_forces(self) -> Array:
-        return self.batch.foot_forces()[0]
+        return self.batch.foot_forces()[0].copy()
 
     def zmp(self) -> Array | None:
         """Centre of pressure of the floor forces (paper Fig. 9's ZMP), or None off the floor."""
-        return self.batch.zmp()[0] if self.batch.in_contact()[0] else None
+        return self.batch.zmp()[0].copy() if self.batch.in_contact()[0] else None
 
     def contact_positions(self) -> Array:
         return self.batch.contact_positions()[0]
 
     def com(self) -> Array:
-        return center_of_mass(self.model, self.data, self.q).copy()
+        """Whole-body COG (a copy), measured at the last reported state."""
+        return self.batch.com()[0].copy()
 
     def kinetic_energy(self) -> float:
         return kinetic_energy(self.model, self.data, self.q, self.v)

@@ -1,0 +1,43 @@
+"""Gymnasium environments for learned humanoid walking on the Rh-1 robot.
+
+Importing ``rh1_env`` registers ``Rh1Walk-v0`` (single env and native vector env)::
+
+    import gymnasium as gym
+    import rh1_env  # noqa: F401
+
+    env = gym.make("Rh1Walk-v0")
+    envs = gym.make_vec("Rh1Walk-v0", num_envs=64, vectorization_mode="vector_entry_point")
+"""
+
+from __future__ import annotations
+
+from gymnasium.envs.registration import register, registry
+
+MAX_EPISODE_STEPS = 1500  # 30 s at 50 Hz: longer than the longest default gait
+
+if "Rh1Walk-v0" not in registry:
+    register(
+        id="Rh1Walk-v0",
+        entry_point="rh1_env.walk_env:Rh1WalkEnv",
+        vector_entry_point="rh1_env.vector_env:Rh1WalkVectorEnv",
+        max_episode_steps=MAX_EPISODE_STEPS,
+    )
+
+
+def __getattr__(name: str):
+    if name == "Rh1WalkEnv":
+        from .walk_env import Rh1WalkEnv
+
+        return Rh1WalkEnv
+    if name == "Rh1WalkVectorEnv":
+        from .vector_env import Rh1WalkVectorEnv
+
+        return Rh1WalkVectorEnv
+    if name in ("EnvConfig", "EnvConfigError"):
+        from . import core
+
+        return getattr(core, name)
+    raise AttributeError(name)
+
+
+__all__ = ["MAX_EPISODE_STEPS", "EnvConfig", "EnvConfigError", "Rh1WalkEnv", "Rh1WalkVectorEnv"]

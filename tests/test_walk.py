@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 import dynamics as dyn
-from agents.scripted import ScriptedZMPController, contact_consistent_feedforward, evaluate_walk
+from agents.scripted import ScriptedZMPController, evaluate_walk
 from rh1_env.gait import GaitParams
+from rh1_env.gait.feedforward import contact_consistent_feedforward
 from rh1_env.gait.reference import generate_reference, multibody_zmp, sole_transforms
 
 

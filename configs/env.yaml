@@ -1,0 +1,40 @@
+# Rh1Walk-v0: every field is a constructor argument of rh1_env.Rh1WalkEnv of the same name
+# (nested sections flatten: reward.zmp -> reward_weights["zmp"]). A wrong field raises an
+# error that names it.
+control_frequency: 50          # Hz: one env step = 1 / 50 s = 20 physics substeps at dt = 1 ms
+action_mode: residual          # residual (targets = reference + scale·a) | absolute (targets in the joint ranges) | torque
+residual_scale: 0.25           # rad at a = ±1, residual mode
+feedforward: true              # add the reference's contact-consistent inverse-dynamics torques (residual, absolute)
+kp_leg: 2000.0                 # joint PD, N·m/rad (legs) — the scripted controller's gains
+kd_leg: 40.0
+kp_upper: 300.0                # arms and waist
+kd_upper: 6.0
+reset_noise_scale: 0.01        # rad and rad/s of uniform noise on the reference start (Humanoid-v5 style)
+gait:                          # each reset draws a reference gait from these ranges (np_random)
+  n_steps: [6, 10]             # integers, inclusive
+  step_length: [0.06, 0.16]    # m
+  step_width: [0.17, 0.20]     # m
+  turn_per_step: [-0.15, 0.15] # rad
+  grid:                        # draws are rounded to this grid so that gaits can be cached
+    step_length: 0.02
+    step_width: 0.01
+    turn_per_step: 0.05
+  cache_size: 256              # reference gaits kept in memory (generating one takes ~0.2 s)
+reward:                        # weights; each term is in info["reward_<name>"]
+  zmp: 1.0                     # exp(-|p - p_ref|² / σ_zmp²)
+  com: 1.0                     # exp(-|c - c_ref|² / σ_com²)
+  joints: 0.5                  # exp(-|θ - θ_ref|² / σ_joint²)
+  feet: 0.5                    # exp(-(|p_l - p_l*|² + |p_r - p_r*|²) / σ_feet²)
+  progress: 1.0                # COG speed along the reference's direction / reference speed
+  alive: 1.0                   # per step while not fallen
+  torque: 0.1                  # -mean((τ / τ_max)²)
+  energy: 0.01                 # -Σ|τ θ̇| dt per step (J)
+reward_scales:                 # σ of the tracking terms
+  zmp: 0.05                    # m
+  com: 0.05                    # m
+  joints: 0.5                  # rad (norm over the 21 joints)
+  feet: 0.05                   # m
+termination:
+  min_pelvis_height: 0.45      # m
+  max_tilt: 0.8                # rad between the pelvis z axis and the vertical
+  non_foot_contact: true       # a link other than the feet on the floor ends the episode

@@ -1,0 +1,525 @@
+"""The batched core shared by ``Rh1WalkEnv`` (N = 1) and the native vector env (N robots).
+
+Both environments are thin shells over :class:`WalkCore`, so a vector env of N robots gives
+the numbers of N single envs with the same seeds (its sub-env i is seeded with seed + i, as
+Gymnasium's ``SyncVectorEnv`` does). The physics is :class:`dynamics.BatchSimulator`; the
+references are :class:`rh1_env.gait.ReferenceGait`; nothing here re-implements either.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+import dynamics as dyn
+
+from ._kernels import observe_reward_kernel
+from .gait import GaitParams
+from .gait.feedforward import contact_consistent_feedforward
+from .gait.reference import ReferenceGait, generate_reference
+
+Array = NDArray[np.float64]
+CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"
+ENV_YAML = CONFIG_DIR / "env.yaml"
+
+ACTION_MODES = ("residual", "absolute", "torque")
+REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
+LOOKAHEAD = (0.1, 0.2, 0.4)  # s: reference COG and ZMP ahead in the observation
+
+
+class EnvConfigError(ValueError):
+    """A bad environment argument or YAML field; the message names it."""
+
+
+def _num(value: Any, name: str, lo: float | None = None, hi: float | None = None, strict: bool = False) -> float:
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            raise EnvConfigError(f"{name} must be a number, got {value!r}") from None
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise EnvConfigError(f"{name} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise EnvConfigError(f"{name} must be finite, got {value!r}")
+    if lo is not None and (value < lo or (strict and value == lo)):
+        raise EnvConfigError(f"{name} must be {'>' if strict else '≥'} {lo}, got {value!r}")
+    if hi is not None and value > hi:
+        raise EnvConfigError(f"{name} must be ≤ {hi}, got {value!r}")
+    return value
+
+
+def _range(value: Any, name: str, integer: bool = False) -> tuple[float, float]:
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise EnvConfigError(f"{name} must be a [low, high] pair, got {value!r}")
+    lo, hi = (_num(v, name) for v in value)
+    if hi < lo:
+        raise EnvConfigError(f"{name}: high {hi} < low {lo}")
+    if integer and (lo != round(lo) or hi != round(hi)):
+        raise EnvConfigError(f"{name} must be integers, got {value!r}")
+    return lo, hi
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Every argument of the environment (``configs/env.yaml`` documents each)."""
+
+    control_frequency: float = 50.0
+    action_mode: str = "residual"
+    residual_scale: float = 0.25
+    feedforward: bool = True
+    kp_leg: float = 2000.0
+    kd_leg: float = 40.0
+    kp_upper: float = 300.0
+    kd_upper: float = 6.0
+    reset_noise_scale: float = 0.01
+    gait_ranges: dict = field(
+        default_factory=lambda: {
+            "n_steps": (6, 10),
+            "step_length": (0.06, 0.16),
+            "step_width": (0.17, 0.20),
+            "turn_per_step": (-0.15, 0.15),
+        }
+    )
+    gait_grid: dict = field(default_factory=lambda: {"step_length": 0.02, "step_width": 0.01, "turn_per_step": 0.05})
+    gait_cache_size: int = 256
+    reward_weights: dict = field(
+        default_factory=lambda: {
+            "zmp": 1.0,
+            "com": 1.0,
+            "joints": 0.5,
+            "feet": 0.5,
+            "progress": 1.0,
+            "alive": 1.0,
+            "torque": 0.1,
+            "energy": 0.01,
+        }
+    )
+    reward_scales: dict = field(default_factory=lambda: {"zmp": 0.05, "com": 0.05, "joints": 0.5, "feet": 0.05})
+    min_pelvis_height: float = 0.45
+    max_tilt: float = 0.8
+    terminate_on_non_foot_contact: bool = True
+    sim_config: Any = None  # a path or dict for dynamics.SimConfig (None: configs/sim.yaml)
+
+    @classmethod
+    def from_yaml_and_kwargs(cls, config: str | Path | dict | None = None, **kwargs: Any) -> EnvConfig:
+        """``configs/env.yaml`` (or ``config``), then keyword arguments on top; all validated."""
+        if isinstance(config, dict):
+            data = dict(config)
+        else:
+            path = ENV_YAML if config is None else Path(config)
+            data = dict(dyn.contact.load_yaml(path))
+        flat: dict[str, Any] = {}
+        for key, val in data.items():
+            if key == "gait":
+                if not isinstance(val, dict):
+                    raise EnvConfigError("gait must be a mapping")
+                val = dict(val)
+                if "grid" in val:
+                    flat["gait_grid"] = val.pop("grid")
+                if "cache_size" in val:
+                    flat["gait_cache_size"] = val.pop("cache_size")
+                flat["gait_ranges"] = val
+            elif key == "reward":
+                flat["reward_weights"] = val
+            elif key == "termination":
+                if not isinstance(val, dict):
+                    raise EnvConfigError("termination must be a mapping")
+                for k2, v2 in val.items():
+                    flat["terminate_on_non_foot_contact" if k2 == "non_foot_contact" else k2] = v2
+            else:
+                flat[key] = val
+        flat.update(kwargs)
+        known = {f.name for f in fields(cls)}
+        unknown = set(flat) - known
+        if unknown:
+            raise EnvConfigError(f"unknown argument(s) {sorted(unknown)}; known: {sorted(known)}")
+        return cls()._validated(**flat)
+
+    def _validated(self, **changes: Any) -> EnvConfig:
+        c = replace(self, **changes)
+        out: dict[str, Any] = {}
+        out["control_frequency"] = _num(c.control_frequency, "control_frequency", 1.0, 1000.0)
+        if c.action_mode not in ACTION_MODES:
+            raise EnvConfigError(f"action_mode must be one of {ACTION_MODES}, got {c.action_mode!r}")
+        for name in (
+            "residual_scale",
+            "kp_leg",
+            "kd_leg",
+            "kp_upper",
+            "kd_upper",
+            "reset_noise_scale",
+            "min_pelvis_height",
+            "max_tilt",
+        ):
+            out[name] = _num(getattr(c, name), name, 0.0)
+        for name in ("feedforward", "terminate_on_non_foot_contact"):
+            if not isinstance(getattr(c, name), bool):
+                raise EnvConfigError(f"{name} must be true or false, got {getattr(c, name)!r}")
+        ranges = {}
+        if not isinstance(c.gait_ranges, dict):
+            raise EnvConfigError("gait must be a mapping of [low, high] ranges")
+        for key, val in c.gait_ranges.items():
+            if key not in ("n_steps", "step_length", "step_width", "turn_per_step"):
+                raise EnvConfigError(f"gait.{key}: unknown range (n_steps, step_length, step_width, turn_per_step)")
+            ranges[key] = _range(val, f"gait.{key}", integer=key == "n_steps")
+        out["gait_ranges"] = {**EnvConfig().gait_ranges, **ranges}
+        if out["gait_ranges"]["n_steps"][0] < 1:
+            raise EnvConfigError("gait.n_steps must be ≥ 1")
+        if not isinstance(c.gait_grid, dict):
+            raise EnvConfigError("gait.grid must be a mapping")
+        grid = {}
+        for key, val in c.gait_grid.items():
+            if key not in ("step_length", "step_width", "turn_per_step"):
+                raise EnvConfigError(f"gait.grid.{key}: unknown field")
+            grid[key] = _num(val, f"gait.grid.{key}", 0.0)
+        out["gait_grid"] = {**EnvConfig().gait_grid, **grid}
+        out["gait_cache_size"] = int(_num(c.gait_cache_size, "gait.cache_size", 1.0))
+        if not isinstance(c.reward_weights, dict):
+            raise EnvConfigError("reward must be a mapping of weights")
+        for key in c.reward_weights:
+            if key not in REWARD_TERMS:
+                raise EnvConfigError(f"reward.{key}: unknown term; terms: {', '.join(REWARD_TERMS)}")
+        out["reward_weights"] = {
+            **EnvConfig().reward_weights,
+            **{k: _num(v, f"reward.{k}") for k, v in c.reward_weights.items()},
+        }
+        if not isinstance(c.reward_scales, dict):
+            raise EnvConfigError("reward_scales must be a mapping")
+        for key in c.reward_scales:
+            if key not in ("zmp", "com", "joints", "feet"):
+                raise EnvConfigError(f"reward_scales.{key}: unknown term")
+        out["reward_scales"] = {
+            **EnvConfig().reward_scales,
+            **{k: _num(v, f"reward_scales.{k}", 0.0, strict=True) for k, v in c.reward_scales.items()},
+        }
+        return replace(c, **out)
+
+
+@dataclass(frozen=True)
+class PreparedGait:
+    """A reference gait with what the environment reads from it at every step, precomputed."""
+
+    ref: ReferenceGait
+    tau_ff: Array  # (T, nj) contact-consistent inverse-dynamics torques
+    stance: NDArray[np.int64]  # (T,) 0 = left, 1 = right: the support foot (double support: the next one)
+    stride_phase: Array  # (T,) in [0, 1): position in the two-step stride
+    next_steps: Array  # (T, 2, 3) the next two footsteps to be placed, world [x, y, yaw]
+    ref_sole: Array  # (T, 2, 2) reference sole positions (x, y), left and right
+
+    @classmethod
+    def build(cls, ref: ReferenceGait, model: dyn.Model) -> PreparedGait:
+        T = len(ref)
+        phase = ref.phase
+        stance = np.zeros(T, dtype=np.int64)
+        nxt = 1 if ref.params.first_swing == "right" else 2  # the first single support's phase
+        for k in range(T - 1, -1, -1):
+            if phase[k] != 0:
+                nxt = phase[k]
+            stance[k] = 0 if nxt == 1 else 1
+        p = ref.params
+        t_walk = np.clip(ref.t - p.t_start - p.t_double, 0.0, None)
+        stride = 2.0 * (p.t_single + p.t_double)
+        steps = ref.plan.footsteps[2:]  # after the two initial feet
+        lands = np.array([s.t_land for s in steps])
+        poses = np.array([[s.x, s.y, s.yaw] for s in steps])
+        nexti = np.searchsorted(lands, ref.t, side="right")
+        idx = np.stack([np.minimum(nexti, len(steps) - 1), np.minimum(nexti + 1, len(steps) - 1)], 1)
+        return cls(
+            ref=ref,
+            tau_ff=contact_consistent_feedforward(model, ref),
+            stance=stance,
+            stride_phase=(t_walk % stride) / stride,
+            next_steps=poses[idx],
+            ref_sole=np.stack([ref.left[:, :2], ref.right[:, :2]], 1),
+        )
+
+
+_SHARED_CACHE: OrderedDict[GaitParams, PreparedGait] = OrderedDict()
+
+
+class GaitSampler:
+    """Draws gait parameters from the configured ranges (on a grid) and caches prepared gaits.
+
+    The cache is shared by every environment of the process (a ``SyncVectorEnv`` of 8 generates
+    each gait once); prepared gaits are never modified after they are built.
+    """
+
+    def __init__(self, config: EnvConfig, model: dyn.Model, base: GaitParams | None = None) -> None:
+        self.config = config
+        self.model = model
+        self.base = GaitParams.from_yaml() if base is None else base
+        self._cache = _SHARED_CACHE
+
+    def draw(self, rng: np.random.Generator) -> GaitParams:
+        r, g = self.config.gait_ranges, self.config.gait_grid
+        lo, hi = r["n_steps"]
+        values: dict[str, Any] = {"n_steps": int(rng.integers(int(lo), int(hi) + 1))}
+        for key in ("step_length", "step_width", "turn_per_step"):
+            a, b = r[key]
+            x = float(rng.uniform(a, b))
+            step = g.get(key, 0.0)
+            if step > 0:
+                x = float(np.clip(round(x / step) * step, a, b))
+            values[key] = round(x, 12)
+        return self.base.replace(**values)
+
+    def get(self, params: GaitParams) -> PreparedGait:
+        hit = self._cache.get(params)
+        if hit is not None:
+            self._cache.move_to_end(params)
+            return hit
+        prepared = PreparedGait.build(generate_reference(params, self.model), self.model)
+        self._cache[params] = prepared
+        while len(self._cache) > self.config.gait_cache_size:
+            self._cache.popitem(last=False)
+        return prepared
+
+
+OBS_LAYOUT: tuple[tuple[str, int, str], ...] = (
+    ("joint_pos", 21, "joint angles θ (rad), model.joint_names order"),
+    ("joint_vel", 21, "joint rates θ̇ (rad/s)"),
+    ("gravity", 3, "gravity direction in the pelvis frame (unit vector)"),
+    ("base_lin_vel", 3, "pelvis linear velocity, pelvis frame (m/s)"),
+    ("base_ang_vel", 3, "pelvis angular velocity, pelvis frame (rad/s)"),
+    ("base_height", 1, "pelvis height above the floor (m)"),
+    ("com", 3, "COG relative to the stance sole, stance-sole frame (m)"),
+    ("zmp", 2, "measured ZMP relative to the stance sole, stance-sole frame (m; 0 off the floor)"),
+    ("foot_force", 2, "vertical floor force on the left and right foot / m g"),
+    ("phase", 2, "gait stride phase φ: sin 2πφ, cos 2πφ"),
+    ("next_steps", 6, "next two footsteps (x, y, yaw) relative to the stance sole"),
+    ("ref_com_ahead", 6, "reference COG (x, y) at +0.1, +0.2, +0.4 s, stance-sole frame"),
+    ("ref_zmp_ahead", 6, "reference ZMP (x, y) at +0.1, +0.2, +0.4 s, stance-sole frame"),
+    ("ref_joint_pos", 21, "reference joint angles now (rad)"),
+)
+
+
+def observation_structure() -> dict[str, slice]:
+    out, k = {}, 0
+    for name, n, _ in OBS_LAYOUT:
+        out[name] = slice(k, k + n)
+        k += n
+    return out
+
+
+OBS_SIZE = sum(n for _, n, _ in OBS_LAYOUT)
+
+
+class WalkCore:
+    """N walking robots with their reference gaits: reset, act, observe, reward, terminate.
+
+    The references of the N robots live in padded arrays (N, T_max, …) so that every lookup
+    is one fancy index over all robots.
+    """
+
+    def __init__(self, num_envs: int, config: EnvConfig, parallel: bool = True) -> None:
+        self.config = config
+        self.num_envs = N = int(num_envs)
+        self.sim = dyn.BatchSimulator(N, config=config.sim_config, parallel=parallel)
+        self.model = m = self.sim.model
+        self.nj = m.njoints
+        leg = np.array(["hip" in n or "knee" in n or "ankle" in n for n in m.joint_names])
+        if config.action_mode == "torque":
+            self.sim.set_pd_gains(0.0, 0.0)
+        else:
+            self.sim.set_pd_gains(
+                np.where(leg, config.kp_leg, config.kp_upper), np.where(leg, config.kd_leg, config.kd_upper)
+            )
+        self.sampler = GaitSampler(config, m)
+        self.control_dt = 1.0 / config.control_frequency
+        self.n_sub = max(1, round(self.control_dt / self.sim.dt))
+        self.ref_dt = self.sampler.base.dt
+        self.chunks = max(1, min(self.n_sub, round(self.control_dt / self.ref_dt)))
+        self.gaits: list[PreparedGait | None] = [None] * N
+        self.t0 = np.zeros(N)  # sim time at reset
+        self.prev_com = np.zeros((N, 3))
+        self.lead = 0.02  # s, as the scripted controller
+        self._mid = 0.5 * (m.q_lower + m.q_upper)
+        self._half = 0.5 * (m.q_upper - m.q_lower)
+        self.mg = m.total_mass * float(np.linalg.norm(m.gravity))
+        self._rows = np.arange(N)
+        self._T = np.ones(N, dtype=np.int64)
+        self._duration = np.zeros(N)
+        self._alloc(1)
+        s = observation_structure()
+        self._s = s
+        self._ahead = np.array([round(d / self.ref_dt) for d in LOOKAHEAD])
+        self._lead_k = round(self.lead / self.ref_dt)
+        self._back_k = round(self.control_dt / self.ref_dt)
+        self._chunk_k = np.array([round(c * self.control_dt / self.chunks / self.ref_dt) for c in range(self.chunks)])
+        self._ahead = self._ahead.astype(np.int64)
+        self._weights = np.array([config.reward_weights[t] for t in REWARD_TERMS])
+        self._scales = np.array([config.reward_scales[t] for t in ("zmp", "com", "joints", "feet")])
+        self._obs = np.zeros((N, OBS_SIZE))
+        self._terms = np.zeros((N, len(REWARD_TERMS)))
+        self._reward = np.zeros(N)
+        self._terminated = np.zeros(N, dtype=bool)
+        self._fallen = np.zeros(N, dtype=bool)
+        self._tilt = np.zeros(N)
+
+    def _alloc(self, T: int) -> None:
+        """(Re)size the padded reference buffers to T samples, keeping what they hold."""
+        N, nj = self.num_envs, self.nj
+        new = {
+            "q": np.zeros((N, T, nj)),
+            "tau": np.zeros((N, T, nj)),
+            "com": np.zeros((N, T, 3)),
+            "zmp": np.zeros((N, T, 2)),
+            "stance": np.zeros((N, T), dtype=np.int64),
+            "phase": np.zeros((N, T)),
+            "steps": np.zeros((N, T, 2, 3)),
+            "sole": np.zeros((N, T, 2, 2)),
+        }
+        old = getattr(self, "_ref", None)
+        if old is not None:
+            t = old["q"].shape[1]
+            for k, a in old.items():
+                new[k][:, :t] = a
+                new[k][:, t:] = a[:, t - 1 : t]
+        self._ref = new
+
+    # -- time and reference lookups ------------------------------------------------
+    def elapsed(self) -> Array:
+        return self.sim.time - self.t0
+
+    def _k(self, offset: Array | int = 0) -> NDArray:
+        """Reference sample index of every robot at its current time (+ offset samples), clamped."""
+        k = np.rint(self.elapsed() / self.ref_dt).astype(np.int64) + offset
+        return np.clip(k, 0, self._T - 1)
+
+    # -- reset ------------------------------------------------------------------------
+    def reset_robot(self, i: int, rng: np.random.Generator, gait: GaitParams | dict | None = None) -> None:
+        if gait is None:
+            params = self.sampler.draw(rng)
+        elif isinstance(gait, GaitParams):
+            params = gait
+        elif isinstance(gait, dict):
+            params = self.sampler.base.replace(**gait)
+        else:
+            raise ValueError(f"options['gait'] must be a GaitParams or a dict of its fields, got {type(gait).__name__}")
+        if abs(params.dt - self.ref_dt) > 1e-12:
+            raise ValueError(f"options['gait'].dt must be {self.ref_dt} (the environment's reference step)")
+        g = self.sampler.get(params)
+        self.gaits[i] = g
+        ref = g.ref
+        T = len(ref)
+        if T > self._ref["q"].shape[1]:
+            self._alloc(T)
+        R = self._ref
+        for key, src in (
+            ("q", ref.q[:, 7:]),
+            ("tau", g.tau_ff),
+            ("com", ref.com),
+            ("zmp", ref.zmp),
+            ("stance", g.stance),
+            ("phase", g.stride_phase),
+            ("steps", g.next_steps),
+            ("sole", g.ref_sole),
+        ):
+            R[key][i, :T] = src
+            R[key][i, T:] = src[-1]
+        self._T[i] = T
+        self._duration[i] = ref.duration
+        m = self.model
+        noise = self.config.reset_noise_scale
+        q = ref.q[0].copy()
+        q[7:] = np.clip(q[7:] + rng.uniform(-noise, noise, self.nj), m.q_lower, m.q_upper)
+        v = np.zeros(m.nv)
+        v[6:] = rng.uniform(-noise, noise, self.nj)
+        # rest on the floor: the lowest contact point at the static sink depth
+        self.sim.reset_robot(i, q, v)
+        z = self.sim.contact_positions()[i, :, 2].min()
+        q[2] -= z - self.sim.floor.height + self.mg / (8 * self.sim.floor.stiffness)
+        self.sim.reset_robot(i, q, v)
+        self.t0[i] = self.sim.time[i]
+        self.prev_com[i] = self.sim.com()[i]
+
+    # -- stepping ---------------------------------------------------------------------------
+    def apply(self, actions: Array) -> NDArray:
+        """One control period for every robot in one compiled call; returns the divergence flags.
+
+        The reference advances inside the period: ``chunks`` piecewise-constant targets (one per
+        reference sample, 5 ms) drive the substeps.
+        """
+        cfg = self.config
+        a = np.clip(actions, -1.0, 1.0)
+        k = self._k()[None, :] + self._chunk_k[:, None]  # (chunks, N)
+        k = np.minimum(k, self._T[None, :] - 1)
+        rows = self._rows[None, :]
+        if cfg.action_mode == "torque":
+            tau = np.broadcast_to(self.model.effort_limit * a, (self.chunks, self.num_envs, self.nj))
+            return self.sim.step(np.ascontiguousarray(tau), self.n_sub, np.zeros_like(tau))
+        tau = self._ref["tau"][rows, k] if cfg.feedforward else np.zeros((self.chunks, self.num_envs, self.nj))
+        if cfg.action_mode == "residual":
+            kt = np.minimum(k + self._lead_k, self._T[None, :] - 1)
+            target = self._ref["q"][rows, kt] + cfg.residual_scale * a[None]
+        else:
+            target = np.broadcast_to(self._mid + self._half * a, tau.shape).copy()
+        return self.sim.step(tau, self.n_sub, target)
+
+    # -- observation and reward -------------------------------------------------------------
+    def evaluate(self, diverged: NDArray | None = None) -> tuple[Array, Array, NDArray, NDArray, dict]:
+        """Observations (N, OBS_SIZE), rewards, terminated, truncated and info arrays, all robots
+        in one compiled call (``rh1_env._kernels``). Also moves the progress term's reference
+        point (the previous COG) on."""
+        N, R_, cfg = self.num_envs, self._ref, self.config
+        diverged = np.zeros(N, dtype=bool) if diverged is None else diverged
+        k = self._k()
+        obs = self._obs
+        observe_reward_kernel(
+            self.sim.states,
+            self.sim.measurements,
+            self.model.nq,
+            self.model.nv,
+            2,
+            R_["q"],
+            R_["com"],
+            R_["zmp"],
+            R_["stance"],
+            R_["phase"],
+            R_["steps"],
+            R_["sole"],
+            self._T,
+            k,
+            self._ahead,
+            self._back_k,
+            self.prev_com,
+            self.sim.applied_torque,
+            self.model.effort_limit,
+            self.mg,
+            self.sim.floor.height,
+            self.control_dt,
+            self._weights,
+            self._scales,
+            cfg.min_pelvis_height,
+            cfg.max_tilt,
+            self.sim.non_foot_contact(),
+            cfg.terminate_on_non_foot_contact,
+            diverged,
+            obs,
+            self._terms,
+            self._reward,
+            self._terminated,
+            self._fallen,
+            self._tilt,
+        )
+        truncated = (self.elapsed() >= self._duration - 1e-9) & ~self._terminated
+        q = self.sim.q
+        info = {f"reward_{t}": self._terms[:, j].copy() for j, t in enumerate(REWARD_TERMS)}
+        info.update(
+            {
+                "tilt": self._tilt.copy(),
+                "fallen": self._fallen.copy(),
+                "diverged": diverged.copy(),
+                "time": self.elapsed(),
+                "x_position": q[:, 0].copy(),
+                "y_position": q[:, 1].copy(),
+            }
+        )
+        return obs.copy(), self._reward.copy(), self._terminated.copy(), truncated, info
