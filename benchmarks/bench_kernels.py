@@ -61,8 +61,7 @@ def main() -> None:
     V = rng.normal(size=(S, model.nv))
     A = rng.normal(size=(S, model.nv))
     # Pinocchio's own states (its joint order differs; timing does not depend on it).
-    Qp = np.array([pin.randomConfiguration(pmodel, -np.ones(pmodel.nq), np.ones(pmodel.nq))
-                   for _ in range(S)])
+    Qp = np.array([pin.randomConfiguration(pmodel, -np.ones(pmodel.nq), np.ones(pmodel.nq)) for _ in range(S)])
     Vp, Ap = V.copy(), A.copy()
 
     # Warm up every path (compilation, caches).
@@ -93,19 +92,25 @@ def main() -> None:
         _rnea_loop(n, model.topology, model.body_kin, model.gravity, Q, V, A, data.body_work, data.tau)
 
     def loop_crba():
-        _crba_loop(n, model.topology, model.body_kin, Q, data.body_work, data.composite, data.fbuf,
-                   data.M)
+        _crba_loop(n, model.topology, model.body_kin, Q, data.body_work, data.composite, data.fbuf, data.M)
 
     # Interleave ours and Pinocchio's so that machine noise hits both alike.
     res = {}
-    for name, fn in (("pin_rnea", pin_rnea), ("ours_rnea", ours_rnea), ("loop_rnea", loop_rnea),
-                     ("pin_crba", pin_crba), ("ours_crba", ours_crba), ("loop_crba", loop_crba)):
+    for name, fn in (
+        ("pin_rnea", pin_rnea),
+        ("ours_rnea", ours_rnea),
+        ("loop_rnea", loop_rnea),
+        ("pin_crba", pin_crba),
+        ("ours_crba", ours_crba),
+        ("loop_crba", loop_crba),
+    ):
         res[name] = best_us(fn, n, rep)
 
-    print(f"Rh-1: nq={model.nq} nv={model.nv} bodies={model.nbodies}; pinocchio {pin.__version__}; "
-          f"{platform.processor() or platform.machine()}; {n} calls × best of {rep}")
-    print(f"{'kernel':<8}{'pinocchio (py)':>16}{'ours (py)':>12}{'ratio':>8}"
-          f"{'ours (compiled loop)':>23}{'ratio':>8}")
+    print(
+        f"Rh-1: nq={model.nq} nv={model.nv} bodies={model.nbodies}; pinocchio {pin.__version__}; "
+        f"{platform.processor() or platform.machine()}; {n} calls × best of {rep}"
+    )
+    print(f"{'kernel':<8}{'pinocchio (py)':>16}{'ours (py)':>12}{'ratio':>8}{'ours (compiled loop)':>23}{'ratio':>8}")
     for k in ("rnea", "crba"):
         p, o, c = res[f"pin_{k}"], res[f"ours_{k}"], res[f"loop_{k}"]
         print(f"{k:<8}{p:>13.2f} µs{o:>9.2f} µs{o / p:>7.2f}×{c:>20.2f} µs{c / p:>7.2f}×")

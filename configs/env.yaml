@@ -11,7 +11,7 @@ kp_upper: 300.0                # arms and waist
 kd_upper: 6.0
 reset_noise_scale: 0.01        # rad and rad/s of uniform noise on the reference start (Humanoid-v5 style)
 gait:                          # each reset draws a reference gait from these ranges (np_random)
-  n_steps: [6, 10]             # integers, inclusive
+  n_steps: [8, 8]              # integers, inclusive
   step_length: [0.06, 0.16]    # m
   step_width: [0.17, 0.20]     # m
   turn_per_step: [-0.15, 0.15] # rad
@@ -19,7 +19,9 @@ gait:                          # each reset draws a reference gait from these ra
     step_length: 0.02
     step_width: 0.01
     turn_per_step: 0.05
-  cache_size: 256              # reference gaits kept in memory (generating one takes ~0.2 s)
+  cache_size: 256              # reference gaits kept in memory (generating one takes ~0.3 s)
+  cache_dir: null              # null: $RH1_WALK_CACHE or ~/.cache/rh1_walk; false: none. Gaits are kept
+                               # there between runs, keyed by their parameters, the code and the robot
 reward:                        # weights; each term is in info["reward_<name>"]
   zmp: 1.0                     # exp(-|p - p_ref|² / σ_zmp²)
   com: 1.0                     # exp(-|c - c_ref|² / σ_com²)

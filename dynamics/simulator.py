@@ -885,8 +885,7 @@ class BatchSimulator:
         self._report_contacts()
 
     def reset_robot(self, k: int, q: Array, v: Array | None = None) -> None:
-        """Robot k alone to (q, v); the others keep their states (their reported contact forces
-        are recomputed at the same states, so they do not change)."""
+        """Robot k alone to (q, v); the others are untouched."""
         m = self.model
         q = np.asarray(q, dtype=float)
         v = np.zeros(m.nv) if v is None else np.asarray(v, dtype=float)
@@ -903,9 +902,7 @@ class BatchSimulator:
         self.push_time[k] = 0.0
         self.tau_ff[k] = 0.0
         self.q_target[k] = self.states[k, 7 : m.nq]
-        status = self.status.copy()
-        self._report_contacts()
-        self.status[:] = status
+        self._report_contacts(k)
         self.status[k] = SIM_OK
 
     def set_pd_gains(self, kp: Array | float, kd: Array | float) -> None:
@@ -1035,11 +1032,21 @@ class BatchSimulator:
         )
         return self.status != SIM_OK
 
-    def _report_contacts(self) -> None:
-        """Contact forces at the current states without stepping."""
-        m = self.model
+    def _report_contacts(self, robot: int | None = None) -> None:
+        """Contact forces and measurements at the current states (of one robot, or all) without stepping."""
         saved = self.states.copy()
-        simulate_serial(
+        status = self.status.copy()
+        robots = range(self.num_robots) if robot is None else (int(robot),)
+        for r in robots:
+            self._report_one(r)
+        self.states[:] = saved
+        if robot is not None:
+            self.status[:] = status
+
+    def _report_one(self, r: int) -> None:
+        m = self.model
+        simulate_robot(
+            r,
             m.topology,
             m.body_kin,
             m.gravity,
@@ -1074,7 +1081,6 @@ class BatchSimulator:
             self._foot_frames,
             self.measurements,
         )
-        self.states[:] = saved
 
     # -- measurements -------------------------------------------------------------
     def foot_forces(self) -> Array:

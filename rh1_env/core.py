@@ -8,7 +8,10 @@ references are :class:`rh1_env.gait.ReferenceGait`; nothing here re-implements e
 
 from __future__ import annotations
 
+import hashlib
 import math
+import os
+import pickle
 from collections import OrderedDict
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
@@ -89,6 +92,7 @@ class EnvConfig:
     )
     gait_grid: dict = field(default_factory=lambda: {"step_length": 0.02, "step_width": 0.01, "turn_per_step": 0.05})
     gait_cache_size: int = 256
+    gait_cache_dir: Any = None  # None: default_cache_dir(); a path; False or "": no disk cache
     reward_weights: dict = field(
         default_factory=lambda: {
             "zmp": 1.0,
@@ -125,6 +129,8 @@ class EnvConfig:
                     flat["gait_grid"] = val.pop("grid")
                 if "cache_size" in val:
                     flat["gait_cache_size"] = val.pop("cache_size")
+                if "cache_dir" in val:
+                    flat["gait_cache_dir"] = val.pop("cache_dir")
                 flat["gait_ranges"] = val
             elif key == "reward":
                 flat["reward_weights"] = val
@@ -181,6 +187,8 @@ class EnvConfig:
             grid[key] = _num(val, f"gait.grid.{key}", 0.0)
         out["gait_grid"] = {**EnvConfig().gait_grid, **grid}
         out["gait_cache_size"] = int(_num(c.gait_cache_size, "gait.cache_size", 1.0))
+        if not (c.gait_cache_dir is None or c.gait_cache_dir is False or isinstance(c.gait_cache_dir, (str, Path))):
+            raise EnvConfigError(f"gait.cache_dir must be a path, null or false, got {c.gait_cache_dir!r}")
         if not isinstance(c.reward_weights, dict):
             raise EnvConfigError("reward must be a mapping of weights")
         for key in c.reward_weights:
@@ -242,6 +250,28 @@ class PreparedGait:
 
 
 _SHARED_CACHE: OrderedDict[GaitParams, PreparedGait] = OrderedDict()
+_SOURCES = (
+    Path(__file__).resolve().parent,
+    Path(__file__).resolve().parent / "gait",
+    Path(__file__).resolve().parents[1] / "dynamics",
+)
+
+
+def _code_fingerprint(model: dyn.Model) -> str:
+    """A hash of everything a prepared gait depends on: the gait and dynamics code and the robot."""
+    h = hashlib.sha1()
+    for folder in _SOURCES:
+        for f in sorted(folder.glob("*.py")):
+            h.update(f.read_bytes())
+    h.update(model.body_kin.tobytes())
+    h.update(model.topology.tobytes())
+    return h.hexdigest()[:16]
+
+
+def default_cache_dir() -> Path:
+    """``$RH1_WALK_CACHE``, else ``~/.cache/rh1_walk``: where prepared gaits are kept between runs."""
+    env = os.environ.get("RH1_WALK_CACHE")
+    return Path(env) if env else Path.home() / ".cache" / "rh1_walk"
 
 
 class GaitSampler:
@@ -256,6 +286,9 @@ class GaitSampler:
         self.model = model
         self.base = GaitParams.from_yaml() if base is None else base
         self._cache = _SHARED_CACHE
+        d = config.gait_cache_dir
+        self.disk = None if d is False or d == "" else (default_cache_dir() if d is None else Path(d)) / "gaits"
+        self._fingerprint = _code_fingerprint(model) if self.disk is not None else ""
 
     def draw(self, rng: np.random.Generator) -> GaitParams:
         r, g = self.config.gait_ranges, self.config.gait_grid
@@ -275,11 +308,65 @@ class GaitSampler:
         if hit is not None:
             self._cache.move_to_end(params)
             return hit
-        prepared = PreparedGait.build(generate_reference(params, self.model), self.model)
+        prepared = self._load(params)
+        if prepared is None:
+            prepared = PreparedGait.build(generate_reference(params, self.model), self.model)
+            self._save(params, prepared)
         self._cache[params] = prepared
         while len(self._cache) > self.config.gait_cache_size:
             self._cache.popitem(last=False)
         return prepared
+
+    def _path(self, params: GaitParams) -> Path:
+        key = hashlib.sha1(repr(sorted(params.to_dict().items())).encode() + self._fingerprint.encode()).hexdigest()
+        return self.disk / f"{key[:24]}.pkl"
+
+    def _load(self, params: GaitParams) -> PreparedGait | None:
+        """A prepared gait written by an earlier run with the same code and robot, if any."""
+        if self.disk is None:
+            return None
+        path = self._path(params)
+        try:
+            with open(path, "rb") as fh:
+                prepared = pickle.load(fh)
+        except (OSError, pickle.UnpicklingError, EOFError, AttributeError):
+            return None
+        return prepared if isinstance(prepared, PreparedGait) and prepared.ref.params == params else None
+
+    def _save(self, params: GaitParams, prepared: PreparedGait) -> None:
+        if self.disk is None:
+            return
+        try:
+            self.disk.mkdir(parents=True, exist_ok=True)
+            path = self._path(params)
+            tmp = path.with_suffix(f".{os.getpid()}.tmp")
+            with open(tmp, "wb") as fh:
+                pickle.dump(prepared, fh, protocol=pickle.HIGHEST_PROTOCOL)
+            os.replace(tmp, path)  # atomic: a concurrent reader sees the old file or the new one
+        except OSError:
+            pass  # a read-only home: the in-memory cache still works
+
+    def prefill(self) -> int:
+        """Prepare every gait of the configured grid (``n_steps`` × length × width × turn); returns how many."""
+        r, g = self.config.gait_ranges, self.config.gait_grid
+        axes = {}
+        for key in ("step_length", "step_width", "turn_per_step"):
+            a, b = r[key]
+            step = g.get(key, 0.0)
+            vals = (
+                {a, b}
+                if step <= 0
+                else {float(np.clip(round(x / step) * step, a, b)) for x in np.arange(a, b + step, step)}
+            )
+            axes[key] = sorted(round(v, 12) for v in vals)
+        count = 0
+        for n in range(int(r["n_steps"][0]), int(r["n_steps"][1]) + 1):
+            for sl in axes["step_length"]:
+                for sw in axes["step_width"]:
+                    for tp in axes["turn_per_step"]:
+                        self.get(self.base.replace(n_steps=n, step_length=sl, step_width=sw, turn_per_step=tp))
+                        count += 1
+        return count
 
 
 OBS_LAYOUT: tuple[tuple[str, int, str], ...] = (

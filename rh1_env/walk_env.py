@@ -66,7 +66,10 @@ field of ``configs/env.yaml``; each weighted term is in ``info["reward_<term>"]`
 The first sample of the drawn reference gait (standing, knees bent) plus uniform noise of
 ± ``reset_noise_scale`` on the joint angles and rates, lowered to rest on the floor.
 ``reset(options={"gait": GaitParams | dict})`` chooses the gait instead of drawing it from the
-``gait`` ranges of the YAML (step count, length, width, turn; drawn on a grid and cached).
+``gait`` ranges of the YAML (step count, length, width, turn; drawn on a grid). Generating a gait
+takes ≈ 0.3 s; prepared gaits are cached in memory and on disk (``~/.cache/rh1_walk``, keyed by
+the parameters, the code and the robot), and ``env.unwrapped.core.sampler.prefill()`` prepares
+the whole grid ahead of training.
 
 ## Episode end
 
@@ -81,7 +84,7 @@ been held), or the registered ``max_episode_steps`` (1500) is reached.
 shape of ``configs/env.yaml`` (the default), every field of which can also be given as a keyword
 (``action_mode``, ``control_frequency``, ``residual_scale``, ``feedforward``, ``kp_leg``,
 ``kd_leg``, ``kp_upper``, ``kd_upper``, ``reset_noise_scale``, ``gait_ranges``, ``gait_grid``,
-``gait_cache_size``, ``reward_weights``, ``reward_scales``, ``min_pelvis_height``, ``max_tilt``,
+``gait_cache_size``, ``gait_cache_dir``, ``reward_weights``, ``reward_scales``, ``min_pelvis_height``, ``max_tilt``,
 ``terminate_on_non_foot_contact``, ``sim_config``). A wrong field raises ``EnvConfigError`` naming it.
 
 ## Version history

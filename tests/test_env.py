@@ -46,7 +46,7 @@ def test_registered_spaces_and_observation_table() -> None:
     assert env.spec.id == "Rh1Walk-v0" and env.spec.max_episode_steps == rh1_env.MAX_EPISODE_STEPS
     assert env.action_space.shape == (21,) and env.action_space.dtype == np.float32
     assert env.observation_space.shape == (OBS_SIZE,) == (100,)
-    obs, info = env.reset(seed=0)
+    obs, _ = env.reset(seed=0)
     assert obs.dtype == np.float32 and obs.shape == (100,)
     s = env.unwrapped.observation_structure
     assert sum(sl.stop - sl.start for sl in s.values()) == OBS_SIZE and list(s) == [n for n, _, _ in OBS_LAYOUT]
@@ -174,7 +174,7 @@ def test_sb3_adapter_reports_terminal_observations() -> None:
     rng = np.random.default_rng(0)
     seen = 0
     for _ in range(25):
-        obs, rew, done, infos = env.step(rng.uniform(-0.3, 0.3, (2, 21)))
+        obs, _, done, infos = env.step(rng.uniform(-0.3, 0.3, (2, 21)))
         for i in np.flatnonzero(done):
             seen += 1
             assert infos[i]["terminal_observation"].shape == (100,)

@@ -1,0 +1,96 @@
+"""Environment throughput: Rh1Walk-v0 beside Gymnasium's MuJoCo Humanoid-v5, in one run.
+
+    python benchmarks/bench_env.py [--seconds 3]
+
+Env steps per second and simulated seconds per wall second (steps/s × the env's dt: 0.02 s for
+Rh1Walk-v0 at 50 Hz, 0.015 s for Humanoid-v5), for a single env, a ``SyncVectorEnv`` of 8, and
+(Rh1Walk only) the native batched vector env of 64 and 256 robots; random actions throughout
+(episodes end and reset as they do), plus Rh1Walk's zero action (walking the reference).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+import warnings
+
+import gymnasium as gym
+import numpy as np
+
+import rh1_env  # noqa: F401  (registers Rh1Walk-v0)
+
+
+def run_single(env: gym.Env, seconds: float, zero: bool = False) -> float:
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    shape = env.action_space.shape
+    n = 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        a = np.zeros(shape) if zero else rng.uniform(-1.0, 1.0, shape)
+        _, _, term, trunc, _ = env.step(a)
+        n += 1
+        if term or trunc:
+            env.reset()
+    return n / (time.perf_counter() - t0)
+
+
+def run_vector(env, seconds: float) -> float:
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    shape = env.action_space.shape
+    n = 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        env.step(rng.uniform(-1.0, 1.0, shape))  # vector envs reset themselves
+        n += 1
+    return n * env.num_envs / (time.perf_counter() - t0)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=3.0, help="wall time per measurement")
+    args = ap.parse_args()
+    T = args.seconds
+    warnings.filterwarnings("ignore")
+    rows = []
+    rh1_dt, hum_dt = 0.02, 0.015
+
+    hum = run_single(gym.make("Humanoid-v5"), T)
+    rows.append(("Humanoid-v5, single", hum, hum * hum_dt))
+    hum8 = run_vector(gym.make_vec("Humanoid-v5", num_envs=8, vectorization_mode="sync"), T)
+    rows.append(("Humanoid-v5, SyncVectorEnv × 8", hum8, hum8 * hum_dt))
+
+    env = gym.make("Rh1Walk-v0")
+    t0 = time.perf_counter()
+    n_gaits = env.unwrapped.core.sampler.prefill()  # every gait of the grid: steady state, as in training
+    print(f"prepared {n_gaits} reference gaits in {time.perf_counter() - t0:.1f} s (disk-cached after the first run)")
+    run_single(env, 0.5)  # warm the compiled kernels
+    ours = run_single(env, T)
+    rows.append(("Rh1Walk-v0, single", ours, ours * rh1_dt))
+    ours_zero = run_single(env, T, zero=True)
+    rows.append(("Rh1Walk-v0, single, zero action (walking)", ours_zero, ours_zero * rh1_dt))
+    sync8 = gym.make_vec("Rh1Walk-v0", num_envs=8, vectorization_mode="sync")
+    run_vector(sync8, 0.5)
+    ours8 = run_vector(sync8, T)
+    rows.append(("Rh1Walk-v0, SyncVectorEnv × 8", ours8, ours8 * rh1_dt))
+    native = {}
+    for n in (64, 256):
+        venv = gym.make_vec("Rh1Walk-v0", num_envs=n, vectorization_mode="vector_entry_point")
+        run_vector(venv, 1.0)
+        native[n] = run_vector(venv, T)
+        rows.append((f"Rh1Walk-v0, native batched × {n}", native[n], native[n] * rh1_dt))
+
+    print(f"{os.cpu_count()} cores; {T:g} s per measurement; random actions unless stated")
+    print(f"{'environment':<44}{'steps/s':>12}{'sim s / wall s':>16}")
+    for name, sps, rt in rows:
+        print(f"{name:<44}{sps:>12.0f}{rt:>16.1f}")
+    print("\nratios (simulated seconds per wall second):")
+    print(f"  single Rh1Walk / single Humanoid-v5           {ours * rh1_dt / (hum * hum_dt):6.2f}×  (goal ≥ 1)")
+    best = max(native.values())
+    print(f"  native batched Rh1Walk / Humanoid-v5 sync × 8  {best * rh1_dt / (hum8 * hum_dt):6.2f}×  (goal ≥ 10)")
+
+
+if __name__ == "__main__":
+    main()
