@@ -14,7 +14,19 @@ import math
 import numpy as np
 from numba import njit
 
-from .model import KIN_AXIS, KIN_H, KIN_INERTIA, KIN_MASS, KIN_POS, KIN_ROT, TOPO_AXIS, TOPO_IQ, TOPO_TYPE
+from .model import (
+    KIN_AXIS,
+    KIN_H,
+    KIN_INERTIA,
+    KIN_MASS,
+    KIN_POS,
+    KIN_ROT,
+    TOPO_AXIS,
+    TOPO_IQ,
+    TOPO_IV,
+    TOPO_PARENT,
+    TOPO_TYPE,
+)
 
 W_R = 0
 W_P = 9
@@ -118,6 +130,32 @@ def joint_transform(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray, i
             row[3 * r + 1] = a1
             row[3 * r + 2] = a2
             row[W_P + r] = kin[KIN_POS + r] + (a0 * vx + a1 * vy + a2 * vz) * theta
+
+
+@njit(cache=True)
+def child_velocity(topology: np.ndarray, body_kin: np.ndarray, v: np.ndarray, i: int, work: np.ndarray):
+    """V_i = Ad_{T_{λ,i}⁻¹} V_λ + A_i θ̇_i into work[i, W_V:W_V+6] (Park–Bobrow–Ploen eq. 22) and the
+    velocity-product acceleration c_i = ad_{V_i} A_i θ̇_i = (ω × s_v + v × s_ω, ω × s_ω), returned as a
+    6-tuple. Needs T_{λ,i} in work[i] (:func:`joint_transform`)."""
+    row = work[i]
+    motion_to_child(work, i, work[topology[i, TOPO_PARENT]], W_V, row, W_V)
+    qd = v[topology[i, TOPO_IV]]
+    sv0 = body_kin[i, KIN_AXIS] * qd
+    sv1 = body_kin[i, KIN_AXIS + 1] * qd
+    sv2 = body_kin[i, KIN_AXIS + 2] * qd
+    sw0 = body_kin[i, KIN_AXIS + 3] * qd
+    sw1 = body_kin[i, KIN_AXIS + 4] * qd
+    sw2 = body_kin[i, KIN_AXIS + 5] * qd
+    row[W_V] += sv0
+    row[W_V + 1] += sv1
+    row[W_V + 2] += sv2
+    row[W_V + 3] += sw0
+    row[W_V + 4] += sw1
+    row[W_V + 5] += sw2
+    vx, vy, vz = row[W_V], row[W_V + 1], row[W_V + 2]
+    wx, wy, wz = row[W_V + 3], row[W_V + 4], row[W_V + 5]
+    return (wy * sv2 - wz * sv1 + vy * sw2 - vz * sw1, wz * sv0 - wx * sv2 + vz * sw0 - vx * sw2,
+            wx * sv1 - wy * sv0 + vx * sw1 - vy * sw0, wy * sw2 - wz * sw1, wz * sw0 - wx * sw2, wx * sw1 - wy * sw0)
 
 
 @njit(cache=True)

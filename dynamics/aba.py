@@ -34,6 +34,7 @@ from ._spatial import (
     W_P,
     W_V,
     all_finite,
+    child_velocity,
     force_to_parent_add,
     joint_transform,
     motion_to_child,
@@ -192,30 +193,10 @@ def aba_pass1(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray, v: np.n
                 row[W_V + k] = v[k]
                 abr[AB_C + k] = 0.0
         else:
-            lam = topology[i, TOPO_PARENT]
             joint_transform(topology, body_kin, q, i, work)
-            motion_to_child(work, i, work[lam], W_V, row, W_V)
-            qd = v[topology[i, TOPO_IV]]
-            sv0 = body_kin[i, KIN_AXIS] * qd
-            sv1 = body_kin[i, KIN_AXIS + 1] * qd
-            sv2 = body_kin[i, KIN_AXIS + 2] * qd
-            sw0 = body_kin[i, KIN_AXIS + 3] * qd
-            sw1 = body_kin[i, KIN_AXIS + 4] * qd
-            sw2 = body_kin[i, KIN_AXIS + 5] * qd
-            row[W_V] += sv0
-            row[W_V + 1] += sv1
-            row[W_V + 2] += sv2
-            row[W_V + 3] += sw0
-            row[W_V + 4] += sw1
-            row[W_V + 5] += sw2
-            vx, vy, vz = row[W_V], row[W_V + 1], row[W_V + 2]
-            wx, wy, wz = row[W_V + 3], row[W_V + 4], row[W_V + 5]
-            abr[AB_C] = wy * sv2 - wz * sv1 + vy * sw2 - vz * sw1
-            abr[AB_C + 1] = wz * sv0 - wx * sv2 + vz * sw0 - vx * sw2
-            abr[AB_C + 2] = wx * sv1 - wy * sv0 + vx * sw1 - vy * sw0
-            abr[AB_C + 3] = wy * sw2 - wz * sw1
-            abr[AB_C + 4] = wz * sw0 - wx * sw2
-            abr[AB_C + 5] = wx * sw1 - wy * sw0
+            c = child_velocity(topology, body_kin, v, i, work)
+            for k in range(6):
+                abr[AB_C + k] = c[k]
         _inertia_to_6x6(body_kin, i, ab)
         gyroscopic_force(body_kin, i, work, abr, AB_P)
 

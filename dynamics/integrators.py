@@ -20,6 +20,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ._spatial import quat_to_rot
+
 
 @njit(cache=True)
 def integrate_into(q: np.ndarray, v: np.ndarray, h: float, out: np.ndarray) -> None:
@@ -49,21 +51,13 @@ def integrate_into(q: np.ndarray, v: np.ndarray, h: float, out: np.ndarray) -> N
     ly = vy + a * cy + b * dy
     lz = vz + a * cz + b * dz
     # Base rotation R(q) applied to the local translation.
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = quat_to_rot(q)
     x, y, z, w = q[3], q[4], q[5], q[6]
     n = math.sqrt(x * x + y * y + z * z + w * w)
     x /= n
     y /= n
     z /= n
     w /= n
-    r00 = 1.0 - 2.0 * (y * y + z * z)
-    r01 = 2.0 * (x * y - z * w)
-    r02 = 2.0 * (x * z + y * w)
-    r10 = 2.0 * (x * y + z * w)
-    r11 = 1.0 - 2.0 * (x * x + z * z)
-    r12 = 2.0 * (y * z - x * w)
-    r20 = 2.0 * (x * z - y * w)
-    r21 = 2.0 * (y * z + x * w)
-    r22 = 1.0 - 2.0 * (x * x + y * y)
     out[0] = q[0] + r00 * lx + r01 * ly + r02 * lz
     out[1] = q[1] + r10 * lx + r11 * ly + r12 * lz
     out[2] = q[2] + r20 * lx + r21 * ly + r22 * lz

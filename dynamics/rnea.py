@@ -35,6 +35,7 @@ from ._spatial import (
     W_V,
     all_finite,
     body_inertia_times,
+    child_velocity,
     force_to_parent_add,
     joint_transform,
     motion_to_child,
@@ -110,34 +111,13 @@ def forward_velocity_pass(topology: np.ndarray, body_kin: np.ndarray, gravity: n
     body_force(body_kin, 0, work)
     nb = topology.shape[0]
     for i in range(1, nb):
-        lam = topology[i, TOPO_PARENT]
         joint_transform(topology, body_kin, q, i, work)
         row = work[i]
-        motion_to_child(work, i, work[lam], W_V, row, W_V)
-        motion_to_child(work, i, work[lam], W_A, row, W_A)
-        qd = v[topology[i, TOPO_IV]]
+        c = child_velocity(topology, body_kin, v, i, work)
+        motion_to_child(work, i, work[topology[i, TOPO_PARENT]], W_A, row, W_A)
         qdd = a[topology[i, TOPO_IV]]
-        sv0 = body_kin[i, KIN_AXIS] * qd
-        sv1 = body_kin[i, KIN_AXIS + 1] * qd
-        sv2 = body_kin[i, KIN_AXIS + 2] * qd
-        sw0 = body_kin[i, KIN_AXIS + 3] * qd
-        sw1 = body_kin[i, KIN_AXIS + 4] * qd
-        sw2 = body_kin[i, KIN_AXIS + 5] * qd
-        row[W_V] += sv0
-        row[W_V + 1] += sv1
-        row[W_V + 2] += sv2
-        row[W_V + 3] += sw0
-        row[W_V + 4] += sw1
-        row[W_V + 5] += sw2
-        vx, vy, vz = row[W_V], row[W_V + 1], row[W_V + 2]
-        wx, wy, wz = row[W_V + 3], row[W_V + 4], row[W_V + 5]
-        # ad_{V}(S θ̇) = (ω × s_v + v × s_ω, ω × s_ω)
-        row[W_A] += wy * sv2 - wz * sv1 + vy * sw2 - vz * sw1 + body_kin[i, KIN_AXIS] * qdd
-        row[W_A + 1] += wz * sv0 - wx * sv2 + vz * sw0 - vx * sw2 + body_kin[i, KIN_AXIS + 1] * qdd
-        row[W_A + 2] += wx * sv1 - wy * sv0 + vx * sw1 - vy * sw0 + body_kin[i, KIN_AXIS + 2] * qdd
-        row[W_A + 3] += wy * sw2 - wz * sw1 + body_kin[i, KIN_AXIS + 3] * qdd
-        row[W_A + 4] += wz * sw0 - wx * sw2 + body_kin[i, KIN_AXIS + 4] * qdd
-        row[W_A + 5] += wx * sw1 - wy * sw0 + body_kin[i, KIN_AXIS + 5] * qdd
+        for k in range(6):
+            row[W_A + k] += c[k] + body_kin[i, KIN_AXIS + k] * qdd
         body_force(body_kin, i, work)
 
 
