@@ -28,6 +28,10 @@ from .model import (
     TOPO_TYPE,
 )
 
+# Fused multiply-add only: no reassociation, NaN and inf semantics kept (the divergence checks rely
+# on them), deterministic on a given machine.
+FASTMATH = {"contract"}
+
 W_R = 0
 W_P = 9
 W_V = 12
@@ -40,7 +44,7 @@ STATUS_BAD_V = 2
 STATUS_BAD_A = 3
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def all_finite(x: np.ndarray) -> bool:
     for k in range(x.shape[0]):
         if not math.isfinite(x[k]):
@@ -48,7 +52,7 @@ def all_finite(x: np.ndarray) -> bool:
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def quat_to_rot(q: np.ndarray):
     """Row-major rotation (9-tuple) of the quaternion q[3:7] = (x, y, z, w), normalised first."""
     x, y, z, w = q[3], q[4], q[5], q[6]
@@ -62,7 +66,7 @@ def quat_to_rot(q: np.ndarray):
             2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def quat_to_rot_into(q: np.ndarray, out: np.ndarray, o: int) -> None:
     """The rotation of :func:`quat_to_rot` into out[o:o+9]."""
     rot = quat_to_rot(q)
@@ -70,7 +74,7 @@ def quat_to_rot_into(q: np.ndarray, out: np.ndarray, o: int) -> None:
         out[o + k] = rot[k]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def joint_transform(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray, i: int,
                     work: np.ndarray) -> None:
     """T_{λ,i}(θ) = X_i e^{[A_i] θ} into work[i, 0:12] (Park–Bobrow–Ploen 1995, eq. 2).
@@ -132,7 +136,7 @@ def joint_transform(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray, i
             row[W_P + r] = kin[KIN_POS + r] + (a0 * vx + a1 * vy + a2 * vz) * theta
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def child_velocity(topology: np.ndarray, body_kin: np.ndarray, v: np.ndarray, i: int, work: np.ndarray):
     """V_i = Ad_{T_{λ,i}⁻¹} V_λ + A_i θ̇_i into work[i, W_V:W_V+6] (Park–Bobrow–Ploen eq. 22) and the
     velocity-product acceleration c_i = ad_{V_i} A_i θ̇_i = (ω × s_v + v × s_ω, ω × s_ω), returned as a
@@ -158,7 +162,7 @@ def child_velocity(topology: np.ndarray, body_kin: np.ndarray, v: np.ndarray, i:
             wx * sv1 - wy * sv0 + vx * sw1 - vy * sw0, wy * sw2 - wz * sw1, wz * sw0 - wx * sw2, wx * sw1 - wy * sw0)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def motion_to_child(work: np.ndarray, i: int, src: np.ndarray, so: int, dst: np.ndarray, do: int) -> None:
     """dst = Ad_{T_{λ,i}⁻¹} src: a twist of the parent frame in body i's frame (MLS eq. 2.58).
 
@@ -177,7 +181,7 @@ def motion_to_child(work: np.ndarray, i: int, src: np.ndarray, so: int, dst: np.
         dst[do + 3 + c] = r0 * wx + r1 * wy + r2 * wz
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def force_to_parent_add(work: np.ndarray, i: int, src: np.ndarray, so: int, dst: np.ndarray,
                         do: int) -> None:
     """dst += Ad_{T_{λ,i}⁻¹}ᵀ src: a wrench of body i expressed in its parent's frame.
@@ -199,7 +203,7 @@ def force_to_parent_add(work: np.ndarray, i: int, src: np.ndarray, so: int, dst:
     dst[do + 5] += row[6] * tx + row[7] * ty + row[8] * tz + (px * gy - py * gx)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def inertia_times(m: float, h: np.ndarray, ho: int, I: np.ndarray, io: int, x: np.ndarray,
                   xo: int, out: np.ndarray, oo: int) -> None:
     """out = G x for the spatial inertia G = [[m 1, −ĥ], [ĥ, I_o]], h = m c.
@@ -217,7 +221,7 @@ def inertia_times(m: float, h: np.ndarray, ho: int, I: np.ndarray, io: int, x: n
     out[oo + 5] = (hx * vy - hy * vx) + I[io + 6] * wx + I[io + 7] * wy + I[io + 8] * wz
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def body_inertia_times(body_kin: np.ndarray, i: int, x: np.ndarray, xo: int, out: np.ndarray,
                        oo: int) -> None:
     """out = G_i x with body i's own spatial inertia (see :func:`inertia_times`)."""
@@ -225,7 +229,7 @@ def body_inertia_times(body_kin: np.ndarray, i: int, x: np.ndarray, xo: int, out
     inertia_times(kin[KIN_MASS], kin, KIN_H, kin, KIN_INERTIA, x, xo, out, oo)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def inertia_to_parent_add(work: np.ndarray, i: int, src: np.ndarray, dst: np.ndarray) -> None:
     """dst += the inertia src = (m, h, I_o) of body i moved into its parent's frame.
 

@@ -27,6 +27,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ._spatial import (
+    FASTMATH,
     STATUS_BAD_Q,
     STATUS_BAD_V,
     STATUS_OK,
@@ -58,7 +59,7 @@ STATUS_BAD_TAU = 4
 STATUS_SINGULAR = 5  # status codes 1–3 are q, v, a (see _spatial)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _inertia_to_6x6(body_kin: np.ndarray, i: int, ab: np.ndarray) -> None:
     """Î_i = G_i = [[m 1, −ĥ], [ĥ, I_o]] into ab[i, 0:36] (a copy of the model's row)."""
     row = ab[i]
@@ -67,7 +68,7 @@ def _inertia_to_6x6(body_kin: np.ndarray, i: int, ab: np.ndarray) -> None:
         row[AB_I + k] = kin[KIN_G6 + k]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _mm(a, b):
     """3 × 3 product of row-major 9-tuples (kept in registers)."""
     return (a[0] * b[0] + a[1] * b[3] + a[2] * b[6], a[0] * b[1] + a[1] * b[4] + a[2] * b[7],
@@ -78,7 +79,7 @@ def _mm(a, b):
             a[6] * b[2] + a[7] * b[5] + a[8] * b[8])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _mmT(a, b):
     """a bᵀ for row-major 9-tuples."""
     return (a[0] * b[0] + a[1] * b[1] + a[2] * b[2], a[0] * b[3] + a[1] * b[4] + a[2] * b[5],
@@ -89,7 +90,7 @@ def _mmT(a, b):
             a[6] * b[6] + a[7] * b[7] + a[8] * b[8])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _block(I6: np.ndarray, o: int, r0: int, c0: int):
     """The 3 × 3 block I6[r0:r0+3, c0:c0+3] of a row-major 6 × 6 stored at I6[o:o+36]."""
     b = o + 6 * r0 + c0
@@ -97,7 +98,7 @@ def _block(I6: np.ndarray, o: int, r0: int, c0: int):
             I6[b + 14])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _rot_sym(R, m):
     """R m Rᵀ for a symmetric m (row-major 9-tuples): 6 distinct entries."""
     t0 = R[0] * m[0] + R[1] * m[3] + R[2] * m[6]
@@ -118,7 +119,7 @@ def _rot_sym(R, m):
     return (o00, o01, o02, o01, o11, o12, o02, o12, o22)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def articulated_to_parent_add(work: np.ndarray, i: int, Ia: np.ndarray, dst: np.ndarray, do: int) -> None:
     """dst[do:do+36] += Xᵀ Iᵃ X, X = Ad_{T_{λ,i}⁻¹}, Iᵃ a symmetric 6 × 6 (row-major at Ia[0:36]).
 
@@ -152,7 +153,7 @@ def articulated_to_parent_add(work: np.ndarray, i: int, Ia: np.ndarray, dst: np.
             dst[do + 6 * (3 + r) + 3 + c] += D[k] + pb[k] + pe[3 * c + r]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _solve6_cholesky(Ia: np.ndarray, b: np.ndarray, x: np.ndarray, L: np.ndarray) -> bool:
     """Solve Ia x = b for the symmetric positive-definite 6 × 6 Ia (row-major) by Cholesky."""
     for r in range(6):
@@ -179,7 +180,7 @@ def _solve6_cholesky(Ia: np.ndarray, b: np.ndarray, x: np.ndarray, L: np.ndarray
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def aba_pass1(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray, v: np.ndarray, work: np.ndarray,
               ab: np.ndarray) -> None:
     """Pass 1: T_{λ,i}, V_i, c_i, Î_i = G_i and p̂_i = −ad_{V_i}ᵀ G_i V_i (no external wrench yet)."""
@@ -201,7 +202,7 @@ def aba_pass1(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray, v: np.n
         gyroscopic_force(body_kin, i, work, abr, AB_P)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def aba_pass23(topology: np.ndarray, body_kin: np.ndarray, gravity: np.ndarray, tau: np.ndarray,
                fext: np.ndarray, armature: np.ndarray, work: np.ndarray, ab: np.ndarray,
                scratch: np.ndarray, qdd: np.ndarray) -> int:
@@ -280,7 +281,7 @@ def aba_pass23(topology: np.ndarray, body_kin: np.ndarray, gravity: np.ndarray, 
     return STATUS_OK
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def aba_kernel(topology: np.ndarray, body_kin: np.ndarray, gravity: np.ndarray, q: np.ndarray,
                v: np.ndarray, tau: np.ndarray, fext: np.ndarray, armature: np.ndarray, work: np.ndarray,
                ab: np.ndarray, scratch: np.ndarray, qdd: np.ndarray) -> int:

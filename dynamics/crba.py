@@ -19,6 +19,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ._spatial import (
+    FASTMATH,
     STATUS_BAD_Q,
     STATUS_OK,
     W_P,
@@ -33,7 +34,7 @@ from .model import KIN_AXIS, KIN_H, KIN_INERTIA, KIN_MASS, TOPO_IV, TOPO_PARENT,
 Array = NDArray[np.float64]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def composite_inertias(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray,
                        work: np.ndarray, composite: np.ndarray) -> None:
     """Ĝ_i of every subtree, in its body frame, as (m, h, I_o) rows of ``composite``."""
@@ -50,7 +51,7 @@ def composite_inertias(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray
         inertia_to_parent_add(work, i, composite[i], composite[topology[i, TOPO_PARENT]])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def axis_dot(body_kin: np.ndarray, i: int, f0: float, f1: float, f2: float, t0: float, t1: float,
              t2: float) -> float:
     """A_iᵀ F: the joint-axis component of a wrench."""
@@ -59,7 +60,7 @@ def axis_dot(body_kin: np.ndarray, i: int, f0: float, f1: float, f2: float, t0: 
             + a[KIN_AXIS + 3] * t0 + a[KIN_AXIS + 4] * t1 + a[KIN_AXIS + 5] * t2)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def crba_kernel(topology: np.ndarray, body_kin: np.ndarray, q: np.ndarray, work: np.ndarray,
                 composite: np.ndarray, fbuf: np.ndarray, M: np.ndarray) -> int:
     """Fill the full symmetric M(q) (nv × nv)."""

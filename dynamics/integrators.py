@@ -20,10 +20,10 @@ import math
 import numpy as np
 from numba import njit
 
-from ._spatial import quat_to_rot
+from ._spatial import FASTMATH, quat_to_rot
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def integrate_into(q: np.ndarray, v: np.ndarray, h: float, out: np.ndarray) -> None:
     """out = q ⊕ h v: base g e^{(h v_b)^}, joints θ + h θ̇ (Pinocchio's ``integrate``)."""
     vx, vy, vz = h * v[0], h * v[1], h * v[2]
@@ -76,7 +76,7 @@ def integrate_into(q: np.ndarray, v: np.ndarray, h: float, out: np.ndarray) -> N
         out[k] = q[k] + h * v[k - 1]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def dexpinv_into(psi: np.ndarray, v: np.ndarray, out: np.ndarray) -> None:
     """out = ψ̇ = dexp⁻¹_{−ψ}(v) to third order on the base, v + ½[ψ, v] + 1/12 [ψ, [ψ, v]]; v on joints.
 

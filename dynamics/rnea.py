@@ -24,6 +24,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from ._spatial import (
+    FASTMATH,
     STATUS_BAD_A,
     STATUS_BAD_Q,
     STATUS_BAD_V,
@@ -47,7 +48,7 @@ from .model import KIN_AXIS, TOPO_IV, TOPO_PARENT, Data, Model
 Array = NDArray[np.float64]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def base_transform(q: np.ndarray, work: np.ndarray) -> None:
     """Row 0 of the body work: the base pose (R(quat), p) in the world."""
     quat_to_rot_into(q, work[0], W_R)
@@ -55,7 +56,7 @@ def base_transform(q: np.ndarray, work: np.ndarray) -> None:
         work[0, W_P + r] = q[r]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def gyroscopic_force(body_kin: np.ndarray, i: int, work: np.ndarray, out: np.ndarray, o: int) -> None:
     """out[o:o+6] = −ad_{V_i}ᵀ G_i V_i = (ω × P, v × P + ω × L), (P, L) = G_i V_i (seed paper eq. 16)."""
     row = work[i]
@@ -72,7 +73,7 @@ def gyroscopic_force(body_kin: np.ndarray, i: int, work: np.ndarray, out: np.nda
     out[o + 5] = vx * Py - vy * Px + wx * Ly - wy * Lx
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def body_force(body_kin: np.ndarray, i: int, work: np.ndarray) -> None:
     """F_i = G_i V̇_i − ad_{V_i}ᵀ G_i V_i (Park–Bobrow–Ploen eq. 25; seed paper eq. 16)."""
     row = work[i]
@@ -96,7 +97,7 @@ def body_force(body_kin: np.ndarray, i: int, work: np.ndarray) -> None:
     row[W_F + 5] += g5
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def forward_velocity_pass(topology: np.ndarray, body_kin: np.ndarray, gravity: np.ndarray,
                           q: np.ndarray, v: np.ndarray, a: np.ndarray, work: np.ndarray) -> None:
     """The forward half of RNEA: T_{λ,i}, V_i, V̇_i and F_i for every body."""
@@ -121,7 +122,7 @@ def forward_velocity_pass(topology: np.ndarray, body_kin: np.ndarray, gravity: n
         body_force(body_kin, i, work)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def rnea_kernel(topology: np.ndarray, body_kin: np.ndarray, gravity: np.ndarray, q: np.ndarray,
                 v: np.ndarray, a: np.ndarray, work: np.ndarray, tau: np.ndarray) -> int:
     """τ = M(q) a + C(q, v) v + N(q), floating base included (see the module doc)."""

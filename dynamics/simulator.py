@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from ._spatial import W_P, W_V
+from ._spatial import FASTMATH, W_P, W_V
 from .aba import aba_pass1, aba_pass23
 from .contact import (
     FP_HEIGHT,
@@ -87,7 +87,7 @@ class SimulationDiverged(RuntimeError):
 # Compiled pipeline
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def world_poses(topology: np.ndarray, work: np.ndarray, world: np.ndarray) -> None:
     """World pose of every body, world[i] = [R (9, row-major), p (3)], from the local T_{λ,i}."""
     for k in range(12):
@@ -105,7 +105,7 @@ def world_poses(topology: np.ndarray, work: np.ndarray, world: np.ndarray) -> No
             out[9 + r] = Rl[9 + r] + a0 * li[W_P] + a1 * li[W_P + 1] + a2 * li[W_P + 2]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def contact_wrenches(
     groups: np.ndarray,
     group_sphere: np.ndarray,
@@ -195,7 +195,7 @@ def contact_wrenches(
             fe[5] += rx * gy - ry * gx
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def push_wrenches(body_kin: np.ndarray, world: np.ndarray, push: np.ndarray, fext: np.ndarray) -> None:
     """Add push[i] = (force, torque), world frame, applied at body i's COG, as body wrenches."""
     for i in range(push.shape[0]):
@@ -219,7 +219,7 @@ def push_wrenches(body_kin: np.ndarray, world: np.ndarray, push: np.ndarray, fex
         fext[i, 5] += R[2] * tx + R[5] * ty + R[8] * tz + cx * gy - cy * gx
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def joint_torques(
     jparams: np.ndarray,
     tau_ff: np.ndarray,
@@ -266,7 +266,7 @@ def joint_torques(
         armature[j + 1] = implicit_dt * d
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _acceleration(
     r,
     topology,
@@ -315,7 +315,7 @@ def _acceleration(
     return aba_pass23(topology, body_kin, gravity, tau[r], fe, armature[r], work[r], ab[r], scratch[r], qdd)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def _healthy(q: np.ndarray, v: np.ndarray, max_speed: float) -> bool:
     for k in range(q.shape[0]):
         if not math.isfinite(q[k]) or abs(q[k]) > 1e6:
@@ -326,7 +326,7 @@ def _healthy(q: np.ndarray, v: np.ndarray, max_speed: float) -> bool:
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def measure(body_kin, groups, cp_local, cp_foot, foot_frames, world, cforce, out):
     """Measurements at the reported state into out (``MEAS_*`` layout): whole-body COG; ZMP as the
     centre of pressure Σ f_z p / Σ f_z over the contact spheres' lowest points (paper §V, Fig. 9);
@@ -391,7 +391,7 @@ def measure(body_kin, groups, cp_local, cp_foot, foot_frames, world, cforce, out
         out[o + 4 * f + 3] = math.atan2(c1, c0)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def simulate_robot(
     r,
     topology,
@@ -560,7 +560,7 @@ def simulate_robot(
     measure(body_kin, groups, cp_local, cp_foot, foot_frames, world[r], cforce[r], meas[r])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FASTMATH)
 def simulate_serial(
     topology,
     body_kin,
@@ -635,7 +635,7 @@ def simulate_serial(
         )
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, fastmath=FASTMATH)
 def simulate_parallel(
     topology,
     body_kin,
