@@ -117,3 +117,15 @@ def test_scripted_controller_turns_90_degrees_in_9_steps(rh1: dyn.Model) -> None
     assert not m.fell
     assert abs(np.degrees(m.final_yaw) - 90.0) < 5.0
     assert m.zmp_in_support >= 0.98
+
+
+def test_the_walk_script_prints_its_numbers_and_writes_the_figures(tmp_path, capsys) -> None:
+    """The README's run command (``python -m agents.walk``), on a short walk."""
+    from agents.walk import main
+
+    assert main(["--steps", "3", "--no-turn", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "no fall" in out and "ZMP RMS" in out
+    for name in ("zmp_cog.png", "reaction_forces.png"):
+        png = (tmp_path / name).read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
