@@ -79,13 +79,8 @@ class ScriptedZMPController:
 
     def reset_simulator(self) -> None:
         """Put the robot at the start of the reference (its first sample), resting on the floor."""
-        q = self.ref.q[0].copy()
-        sim = self.sim
-        sim.reset(q)
-        sole_z = min(sim.contact_positions()[:, 2])
-        sink = self.model.total_mass * 9.81 / (8 * sim.floor.stiffness)
-        q[2] -= sole_z + sink
-        sim.reset(q)
+        self.sim.reset()
+        self.sim.batch.reset_robot_on_floor(0, self.ref.q[0])
 
     def _leg_jacobians(self, k: int) -> list[Array]:
         """For each leg: the 6 × 6 map from its joint rates to its sole twist relative to the

@@ -152,13 +152,14 @@ class ContactPoints:
     group_body: NDArray[np.int64]  # (ng,)
     group_center: Array  # (ng, 3)
     group_radius: Array  # (ng,)
+    n_sole: int = 0  # how many of the points are on the soles' bottom faces (the standing support)
 
     @property
     def count(self) -> int:
         return int(self.body.shape[0])
 
     @classmethod
-    def build(cls, body, local, radius, foot, frames) -> ContactPoints:
+    def build(cls, body, local, radius, foot, frames, n_sole: int = 0) -> ContactPoints:
         body = np.asarray(body, dtype=np.int64).reshape(-1)
         local = np.asarray(local, dtype=float).reshape(-1, 3)
         radius = np.asarray(radius, dtype=float).reshape(-1)
@@ -174,7 +175,7 @@ class ContactPoints:
             gbody.append(int(b))
             starts.append(int(idx[-1]) + 1)
         return cls(body, local, radius, foot, tuple(frames), np.array(starts, dtype=np.int64),
-                   np.array(gbody, dtype=np.int64), np.array(centres).reshape(-1, 3), np.array(radii))
+                   np.array(gbody, dtype=np.int64), np.array(centres).reshape(-1, 3), np.array(radii), int(n_sole))
 
 
 def _bottom_face_gap(box, point: Array) -> float:
@@ -283,7 +284,7 @@ def contact_points_from_config(model: Model, cfg: dict) -> ContactPoints:
     if not allpts:
         return ContactPoints.build(np.zeros(0), np.zeros((0, 3)), np.zeros(0), np.zeros(0), frames)
     body, local, radius, foot = zip(*allpts, strict=True)
-    return ContactPoints.build(body, np.array(local), radius, foot, frames)
+    return ContactPoints.build(body, np.array(local), radius, foot, frames, n_sole=len(sole))
 
 
 def load_yaml(path: str | Path) -> dict:

@@ -233,7 +233,6 @@ class Data:
         self.nle = np.zeros(nv)
         self.g = np.zeros(nv)
         self.M = np.zeros((nv, nv))
-        self.C = np.zeros((nv, nv))
         self.com = np.zeros(3)
         self.Jcom = np.zeros((3, nv))
         self.J = np.zeros((6, nv))

@@ -905,6 +905,19 @@ class BatchSimulator:
         self._report_contacts(k)
         self.status[k] = SIM_OK
 
+    def reset_robot_on_floor(self, k: int, q: Array, v: Array | None = None) -> Array:
+        """Robot k to (q, v) with its base height changed so that its lowest contact point sinks the
+        static depth m g / (n_sole K_f) into the floor (standing on its soles); returns that q."""
+        q = np.array(q, dtype=float)
+        self.reset_robot(k, q, v)
+        z = self.contact_positions()[k, :, 2].min()
+        g = float(np.linalg.norm(self.model.gravity))
+        q[2] -= (
+            z - self.floor.height + self.model.total_mass * g / (max(self.contacts.n_sole, 1) * self.floor.stiffness)
+        )
+        self.reset_robot(k, q, v)
+        return q
+
     def set_pd_gains(self, kp: Array | float, kd: Array | float) -> None:
         """Joint PD gains (N·m/rad, N·m·s/rad), per joint or one for all; 0 disables PD."""
         kp = np.broadcast_to(np.asarray(kp, dtype=float), (self.model.njoints,))

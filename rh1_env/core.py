@@ -291,17 +291,21 @@ class GaitSampler:
         self._fingerprint = _code_fingerprint(model) if self.disk is not None else ""
 
     def draw(self, rng: np.random.Generator) -> GaitParams:
-        r, g = self.config.gait_ranges, self.config.gait_grid
+        r = self.config.gait_ranges
         lo, hi = r["n_steps"]
         values: dict[str, Any] = {"n_steps": int(rng.integers(int(lo), int(hi) + 1))}
         for key in ("step_length", "step_width", "turn_per_step"):
             a, b = r[key]
-            x = float(rng.uniform(a, b))
-            step = g.get(key, 0.0)
-            if step > 0:
-                x = float(np.clip(round(x / step) * step, a, b))
-            values[key] = round(x, 12)
+            values[key] = self._snap(key, float(rng.uniform(a, b)))
         return self.base.replace(**values)
+
+    def _snap(self, key: str, x: float) -> float:
+        """x on the configured grid of ``key``, inside its range."""
+        a, b = self.config.gait_ranges[key]
+        step = self.config.gait_grid.get(key, 0.0)
+        if step > 0:
+            x = float(np.clip(round(x / step) * step, a, b))
+        return round(x, 12)
 
     def get(self, params: GaitParams) -> PreparedGait:
         hit = self._cache.get(params)
@@ -353,12 +357,8 @@ class GaitSampler:
         for key in ("step_length", "step_width", "turn_per_step"):
             a, b = r[key]
             step = g.get(key, 0.0)
-            vals = (
-                {a, b}
-                if step <= 0
-                else {float(np.clip(round(x / step) * step, a, b)) for x in np.arange(a, b + step, step)}
-            )
-            axes[key] = sorted(round(v, 12) for v in vals)
+            points = [a, b] if step <= 0 else np.arange(a, b + step, step)
+            axes[key] = sorted({self._snap(key, float(x)) for x in points})
         count = 0
         for n in range(int(r["n_steps"][0]), int(r["n_steps"][1]) + 1):
             for sl in axes["step_length"]:
@@ -519,11 +519,7 @@ class WalkCore:
         q[7:] = np.clip(q[7:] + rng.uniform(-noise, noise, self.nj), m.q_lower, m.q_upper)
         v = np.zeros(m.nv)
         v[6:] = rng.uniform(-noise, noise, self.nj)
-        # rest on the floor: the lowest contact point at the static sink depth
-        self.sim.reset_robot(i, q, v)
-        z = self.sim.contact_positions()[i, :, 2].min()
-        q[2] -= z - self.sim.floor.height + self.mg / (8 * self.sim.floor.stiffness)
-        self.sim.reset_robot(i, q, v)
+        self.sim.reset_robot_on_floor(i, q, v)
         self.t0[i] = self.sim.time[i]
         self.prev_com[i] = self.sim.com()[i]
 
