@@ -51,6 +51,7 @@ from .crba import crba
 from .integrators import dexpinv_into, integrate_into
 from .kinematics import forward_kinematics
 from .lagrangian import potential_energy
+from .lanes import LC, LaneProgram, load_program, pack_params
 from .model import KIN_H, KIN_MASS, Model, rh1_model
 
 Array = NDArray[np.float64]
@@ -547,7 +548,22 @@ def simulate_robot(
         if pushing:
             push_time[r] -= dt
         sim_time[r] += dt
-    # Contact forces at the final state, for reporting (anchors untouched).
+    report_robot(
+        r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, ab, world, fext, cforce, cp_foot,
+        foot_frames, meas
+    )
+
+
+@njit(cache=True, fastmath=FASTMATH)
+def report_robot(
+    r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, ab, world, fext, cforce, cp_foot,
+    foot_frames, meas
+):
+    """Contact forces and measurements of robot r at its current state (anchors untouched)."""
+    nq = 7 + topology.shape[0] - 1
+    nv = nq - 1
+    q0 = states[r, :nq]
+    v0 = states[r, nq : nq + nv]
     aba_pass1(topology, body_kin, q0, v0, work[r], ab[r])
     world_poses(topology, work[r], world[r])
     fe = fext[r]
@@ -558,6 +574,19 @@ def simulate_robot(
         groups, group_sphere, cp_local, floor, world[r], work[r], states[r, nq + nv :], False, fe, cforce[r]
     )
     measure(body_kin, groups, cp_local, cp_foot, foot_frames, world[r], cforce[r], meas[r])
+
+
+@njit(cache=True, fastmath=FASTMATH, parallel=True)
+def report_all(
+    topology, body_kin, groups, group_sphere, cp_local, floor, states, work, ab, world, fext, cforce, cp_foot,
+    foot_frames, meas
+):
+    """:func:`report_robot` for every robot (after the lane kernels' substeps)."""
+    for r in prange(states.shape[0]):
+        report_robot(
+            r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, ab, world, fext, cforce,
+            cp_foot, foot_frames, meas
+        )
 
 
 @njit(cache=True, fastmath=FASTMATH)
@@ -764,6 +793,12 @@ class BatchSimulator:
     of a batch gives bit for bit the numbers of a single :class:`Simulator` with
     the same inputs. A robot whose state diverges keeps its last good state and is
     flagged in the array :meth:`step` returns.
+
+    With the Euler integrator and ``simd=True`` (the default) the substeps run in the
+    generated lane kernels of :mod:`dynamics.lanes`: eight robots per block in SIMD
+    lanes, blocks across cores (``prange``), compiled once per model and contact set
+    (about a minute, then cached on disk). ``simd=False`` (and RK4) runs the scalar
+    kernels of this module, one robot per loop iteration; the two agree to rounding.
     """
 
     def __init__(
@@ -775,6 +810,7 @@ class BatchSimulator:
         dt: float | None = None,
         integrator: str | None = None,
         parallel: bool = True,
+        simd: bool = True,
     ) -> None:
         if int(num_robots) < 1:
             raise ValueError(f"num_robots must be ≥ 1, got {num_robots}")
@@ -836,6 +872,8 @@ class BatchSimulator:
             self._foot_frames[k] = np.concatenate([[m.frame_parent[fid]], T[:3, :3].ravel(), T[:3, 3]])
         # Per-robot measurements at the reported state (MEAS_* layout), written by every step.
         self.measurements = np.zeros((n, MEAS_FEET + 7 * nf))
+        self.simd = bool(simd)
+        self._lanes = None  # generated Euler kernels, built at the first Euler step
         self.reset()
 
     # -- state ----------------------------------------------------------------
@@ -1006,8 +1044,11 @@ class BatchSimulator:
             raise ValueError(
                 f"tau and q_target sequences must have the same shape, got {tau_seq.shape}, {target_seq.shape}"
             )
-        run = simulate_parallel if self.parallel and self.num_robots > 1 else simulate_serial
         m = self.model
+        if self.integrator == "euler" and self.simd:
+            self._step_lanes(tau_seq, target_seq, int(n_substeps))
+            return self.status != SIM_OK
+        run = simulate_parallel if self.parallel and self.num_robots > 1 else simulate_serial
         run(
             m.topology,
             m.body_kin,
@@ -1044,6 +1085,32 @@ class BatchSimulator:
             self.measurements,
         )
         return self.status != SIM_OK
+
+    def _lane_kernels(self):
+        """The generated SIMD substep module for this model and contact set (:mod:`dynamics.lanes`)."""
+        if self._lanes is None:
+            prog = LaneProgram(self.model, self._groups, self._group_sphere, self._cp_local, self._cp_foot)
+            self._lanes = load_program(prog)
+            self._lane_work = np.zeros(((self.num_robots + LC - 1) // LC, prog.n_slots * LC))
+        return self._lanes
+
+    def _step_lanes(self, tau_seq: Array, target_seq: Array, n_substeps: int) -> None:
+        """Euler substeps in the lane kernels (LC robots per block, blocks in parallel), then the reports."""
+        mod = self._lane_kernels()
+        ws = self._lane_work
+        P = pack_params(self.dt, self.config.max_speed, self._floor, self.jparams)
+        parallel = self.parallel and ws.shape[0] > 1
+        run = mod.run_parallel if parallel else mod.run_serial
+        run(ws, P, n_substeps, self.states, tau_seq, target_seq, self.push_wrench, self.push_time, self.time,
+            self.applied_torque, self.status)
+        m = self.model
+        args = (m.topology, m.body_kin, self._groups, self._group_sphere, self._cp_local, self._floor, self.states,
+                self._work, self._ab, self._world, self._fext, self.contact_force, self._cp_foot, self._foot_frames,
+                self.measurements)
+        if self.parallel and self.num_robots > 1:
+            report_all(*args)
+        else:
+            report_robot(0, *args) if self.num_robots == 1 else report_all(*args)
 
     def _report_contacts(self, robot: int | None = None) -> None:
         """Contact forces and measurements at the current states (of one robot, or all) without stepping."""
@@ -1149,8 +1216,9 @@ class Simulator:
         config: str | Path | dict | SimConfig | None = None,
         dt: float | None = None,
         integrator: str | None = None,
+        simd: bool = True,
     ) -> None:
-        self.batch = BatchSimulator(1, model, config=config, dt=dt, integrator=integrator, parallel=False)
+        self.batch = BatchSimulator(1, model, config=config, dt=dt, integrator=integrator, parallel=False, simd=simd)
         self.model = self.batch.model
         self.data = self.model.create_data()
         self.contacts = self.batch.contacts
