@@ -88,8 +88,9 @@ def main() -> None:
         print(f"{name:<44}{sps:>12.0f}{rt:>16.1f}")
     print("\nratios (simulated seconds per wall second):")
     print(f"  single Rh1Walk / single Humanoid-v5           {ours * rh1_dt / (hum * hum_dt):6.2f}×  (goal ≥ 1)")
-    best = max(native.values())
-    print(f"  native batched Rh1Walk / Humanoid-v5 sync × 8  {best * rh1_dt / (hum8 * hum_dt):6.2f}×  (goal ≥ 10)")
+    for n, sps in native.items():
+        label = f"native batched × {n} Rh1Walk / Humanoid-v5 sync × 8"
+        print(f"  {label:<46}{sps * rh1_dt / (hum8 * hum_dt):6.2f}×  (goal ≥ 10)")
 
 
 if __name__ == "__main__":

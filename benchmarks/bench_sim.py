@@ -5,7 +5,8 @@ and a 10 s simulation beside the seed paper's Table II.
 
 Real-time factor = simulated seconds per wall-clock second. Standing: joint PD at the home
 posture on the default floor; falling: no torques (paper Fig. 6). Batched: N robots standing,
-one compiled call per step (``prange`` over robots, on this machine's cores).
+one compiled call per step: the SIMD lane kernels of ``dynamics.lanes`` (blocks of 8 robots,
+``prange`` over blocks on this machine's cores) beside the scalar kernels (``simd=False``).
 """
 
 from __future__ import annotations
@@ -100,8 +101,8 @@ def standing_sim(integrator: str) -> dyn.Simulator:
     return sim
 
 
-def batch_throughput(n: int, seconds: float) -> float:
-    batch = dyn.BatchSimulator(n)
+def batch_throughput(n: int, seconds: float, simd: bool = True) -> float:
+    batch = dyn.BatchSimulator(n, simd=simd)
     batch.set_pd_gains(300.0, 15.0)
     batch.step(None, 20)  # warm up the thread pool
     batch.step(None, 20)
@@ -136,9 +137,13 @@ def main() -> None:
         print(f"  {integ:<5}  standing {stand:8.1f}×   falling {fall:8.1f}×{goal}")
 
     print("\nBatched, standing, Euler, 20 substeps per call: aggregate simulated s per wall s")
+    print("  (lane kernels: dynamics.lanes, 8 robots per SIMD block; scalar: simd=False, one robot per iteration)")
     for n in (1, 64, 256):
-        rt = batch_throughput(n, secs if n == 1 else secs / 8)
-        print(f"  N = {n:<4} {rt:10.1f}×" + ("   (goal ≥ 2000×)" if n > 1 else ""))
+        t = secs if n == 1 else secs / 8
+        rt = batch_throughput(n, t)
+        rs = batch_throughput(n, t, simd=False)
+        goal = "   (goal ≥ 2000×)" if n > 1 else ""
+        print(f"  N = {n:<4} lanes {rt:8.1f}×   scalar {rs:8.1f}×   ratio {rt / rs:4.1f}×{goal}")
 
     print("\nA 10 s simulation (standing, one robot) beside the paper's Table II (Matlab, 21 DOF)")
     for integ in ("euler", "rk4"):

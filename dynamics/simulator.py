@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-from ._spatial import FASTMATH, W_P, W_V
+from ._spatial import FASTMATH, W_P, W_V, child_velocity, joint_transform
 from .aba import aba_pass1, aba_pass23
 from .contact import (
     FP_HEIGHT,
@@ -53,6 +53,7 @@ from .kinematics import forward_kinematics
 from .lagrangian import potential_energy
 from .lanes import LC, LaneProgram, load_program, pack_params
 from .model import KIN_H, KIN_MASS, Model, rh1_model
+from .rnea import base_transform
 
 Array = NDArray[np.float64]
 
@@ -555,6 +556,17 @@ def simulate_robot(
 
 
 @njit(cache=True, fastmath=FASTMATH)
+def velocity_pass(topology, body_kin, q, v, work):
+    """T_{λ,i} (PBP eq. 2) and V_i (PBP eq. 22) of every body: ABA pass 1 without the inertias."""
+    base_transform(q, work)
+    for k in range(6):
+        work[0, W_V + k] = v[k]
+    for i in range(1, topology.shape[0]):
+        joint_transform(topology, body_kin, q, i, work)
+        child_velocity(topology, body_kin, v, i, work)
+
+
+@njit(cache=True, fastmath=FASTMATH)
 def report_robot(
     r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, ab, world, fext, cforce, cp_foot,
     foot_frames, meas
@@ -564,7 +576,7 @@ def report_robot(
     nv = nq - 1
     q0 = states[r, :nq]
     v0 = states[r, nq : nq + nv]
-    aba_pass1(topology, body_kin, q0, v0, work[r], ab[r])
+    velocity_pass(topology, body_kin, q0, v0, work[r])
     world_poses(topology, work[r], world[r])
     fe = fext[r]
     for i in range(fe.shape[0]):
@@ -948,7 +960,7 @@ class BatchSimulator:
         static depth m g / (n_sole K_f) into the floor (standing on its soles); returns that q."""
         q = np.array(q, dtype=float)
         self.reset_robot(k, q, v)
-        z = self.contact_positions()[k, :, 2].min()
+        z = self.contact_positions(k)[:, 2].min()
         g = float(np.linalg.norm(self.model.gravity))
         q[2] -= (
             z - self.floor.height + self.model.total_mass * g / (max(self.contacts.n_sole, 1) * self.floor.stiffness)
@@ -1114,51 +1126,14 @@ class BatchSimulator:
 
     def _report_contacts(self, robot: int | None = None) -> None:
         """Contact forces and measurements at the current states (of one robot, or all) without stepping."""
-        saved = self.states.copy()
-        status = self.status.copy()
-        robots = range(self.num_robots) if robot is None else (int(robot),)
-        for r in robots:
+        for r in range(self.num_robots) if robot is None else (int(robot),):
             self._report_one(r)
-        self.states[:] = saved
-        if robot is not None:
-            self.status[:] = status
 
     def _report_one(self, r: int) -> None:
         m = self.model
-        simulate_robot(
-            r,
-            m.topology,
-            m.body_kin,
-            m.gravity,
-            self._groups,
-            self._group_sphere,
-            self._cp_local,
-            self._floor,
-            self.jparams,
-            0,
-            self.dt,
-            0,
-            self.config.max_speed,
-            self.states,
-            self.tau_ff[None],
-            self.q_target[None],
-            self.push_wrench,
-            self.push_time,
-            self.time,
-            self._work,
-            self._ab,
-            self._scratch,
-            self._world,
-            self._fext,
-            self._tau,
-            self._armature,
-            self.applied_torque,
-            self.contact_force,
-            self._kbuf,
-            self._qbuf,
-            self.status,
-            self._cp_foot,
-            self._foot_frames,
+        report_robot(
+            r, m.topology, m.body_kin, self._groups, self._group_sphere, self._cp_local, self._floor, self.states,
+            self._work, self._ab, self._world, self._fext, self.contact_force, self._cp_foot, self._foot_frames,
             self.measurements,
         )
 
@@ -1177,14 +1152,16 @@ class BatchSimulator:
         """Whole-body COG in the world: (N, 3)."""
         return self.measurements[:, MEAS_COM : MEAS_COM + 3]
 
-    def contact_positions(self) -> Array:
-        """World positions of the lowest point of every contact sphere, current states: (N, nc, 3)."""
+    def contact_positions(self, robot: int | None = None) -> Array:
+        """World positions of the lowest point of every contact sphere, current states: (N, nc, 3),
+        or (nc, 3) of one robot."""
         body = self.contacts.body
-        R = self._world[:, body, :9].reshape(self.num_robots, -1, 3, 3)
-        p = self._world[:, body, 9:12]
+        world = self._world if robot is None else self._world[int(robot)][None]
+        R = world[:, body, :9].reshape(world.shape[0], -1, 3, 3)
+        p = world[:, body, 9:12]
         out = np.einsum("nkij,kj->nki", R, self.contacts.local) + p
         out[:, :, 2] -= self.contacts.radius
-        return out
+        return out if robot is None else out[0]
 
     def non_foot_contact(self) -> NDArray:
         """True for robots where a link other than the feet touches the floor."""
