@@ -43,6 +43,7 @@ import importlib.util
 import math
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -978,6 +979,7 @@ def _array_literal(a: np.ndarray, dtype: str) -> str:
 
 
 def kernel_dir() -> Path:
+    """Where generated kernels live: ``$RH1_WALK_CACHE/kernels``, default ``~/.cache/rh1_walk/kernels``."""
     root = os.environ.get("RH1_WALK_CACHE")
     base = Path(root) if root else Path.home() / ".cache" / "rh1_walk"
     return base / "kernels"
@@ -994,12 +996,19 @@ def load_program(prog: LaneProgram):
     if mod is not None:
         return mod
     d = kernel_dir()
-    d.mkdir(parents=True, exist_ok=True)
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError:  # a read-only home: compile in the temporary directory instead
+        d = Path(tempfile.gettempdir()) / "rh1_walk_kernels"
+        d.mkdir(parents=True, exist_ok=True)
     path = d / f"lanes_{key}.py"
     if not path.exists() or path.read_text() != src:
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(src)
         os.replace(tmp, path)
+    if not any((d / "__pycache__").glob(f"lanes_{key}.run_block-*.nbi")):
+        print(f"rh1-walk: compiling the SIMD substep kernels for this model into {d} (once; about a minute)",
+              file=sys.stderr)
     name = f"rh1_lanes_{key}"
     spec = importlib.util.spec_from_file_location(name, path)
     mod = importlib.util.module_from_spec(spec)
