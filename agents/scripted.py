@@ -195,3 +195,68 @@ def evaluate_walk(ref: ReferenceGait, log: dict) -> WalkMetrics:
         com_rms=float(np.sqrt((e_com**2).sum(axis=1).mean())),
         speed=travel / walking,
     )
+
+
+class ScriptedPolicy:
+    """The scripted controller as a policy on ``Rh1Walk-v0`` observations (observation → action).
+
+    With the env's default residual actions, PD and feed-forward on the reference already run
+    inside the env (the zero action plays the reference); this policy adds the controller's
+    COG–ZMP stabiliser from the observation alone: the measured COG and ZMP and the reference
+    COG and ZMP now (stance-sole frame), the low-pass filtered pelvis shift Δ, and each leg's
+    Δθ = J_leg⁻¹ (−Δ, 0) with J_leg at the measured joint angles (pelvis-aligned axes). The
+    action is Δθ / residual_scale on the leg joints (clipped to ±1), zero elsewhere.
+
+    Works on one observation (shape (104,)) or a batch (N, 100); :meth:`reset` clears the
+    filter (all rows, or the rows given), as after an episode's reset.
+    """
+
+    def __init__(self, env, gains: ScriptedGains | None = None) -> None:
+        core = env.unwrapped.core if hasattr(env, "unwrapped") and hasattr(env.unwrapped, "core") else env.core
+        cfg = core.config
+        if cfg.action_mode != "residual":
+            raise ValueError(f"ScriptedPolicy needs action_mode='residual', got {cfg.action_mode!r}")
+        from rh1_env.core import observation_structure
+
+        self.gains = ScriptedGains() if gains is None else gains
+        self.model = m = core.model
+        self.scale = float(cfg.residual_scale)
+        self.dt = float(core.control_dt)
+        self.s = observation_structure()
+        legs = ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch", "ankle_roll")
+        self._leg_idx = {s: np.array([m.joint_id(f"{s}_{j}") for j in legs]) for s in "lr"}
+        self._data = m.create_data()
+        self._q = m.neutral_configuration()
+        self.shift = np.zeros((1, 2))
+
+    def reset(self, rows: NDArray | None = None) -> None:
+        if rows is None:
+            self.shift[:] = 0.0
+        else:
+            self.shift[rows] = 0.0
+
+    def __call__(self, obs: Array) -> Array:
+        o = np.asarray(obs, dtype=float)
+        single = o.ndim == 1
+        o = np.atleast_2d(o)
+        if self.shift.shape[0] != o.shape[0]:
+            self.shift = np.zeros((o.shape[0], 2))
+        s, g = self.s, self.gains
+        ref_c = o[:, s["ref_com_ahead"]][:, 0:2]  # the reference now
+        ref_z = o[:, s["ref_zmp_ahead"]][:, 0:2]
+        on_floor = (o[:, s["foot_force"]].sum(axis=1) > 0.0)[:, None]
+        target = g.k_com * (ref_c - o[:, s["com"]][:, :2]) + g.k_zmp * (o[:, s["zmp"]] - ref_z) * on_floor
+        self.shift += min(1.0, self.dt * g.leak) * (target - self.shift)
+        act = np.zeros((o.shape[0], self.model.njoints))
+        for n in range(o.shape[0]):
+            if not np.any(self.shift[n]):
+                continue
+            self._q[7:] = o[n, s["joint_pos"]]
+            twist = np.zeros(6)
+            twist[:2] = -self.shift[n]
+            for side in "lr":
+                J = dyn.frame_jacobian(self.model, self._data, self._q, f"{side}_sole")
+                idx = self._leg_idx[side]
+                act[n, idx] = np.linalg.solve(J[:, 6 + idx], twist) / self.scale
+        np.clip(act, -1.0, 1.0, out=act)
+        return act[0] if single else act

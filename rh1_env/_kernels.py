@@ -88,7 +88,7 @@ def observe_reward_kernel(
         for j in range(nj):
             o[j] = st[7 + j]
             o[21 + j] = st[nq + 6 + j]
-            o[79 + j] = ref_q[i, ki, j]
+            o[67 + 4 * ahead.shape[0] + j] = ref_q[i, ki, j]
         o[42] = -r20
         o[43] = -r21
         o[44] = -r22
@@ -114,7 +114,8 @@ def observe_reward_kernel(
         for a in range(ahead.shape[0]):
             ka = min(ki + ahead[a], T[i] - 1)
             o[67 + 2 * a], o[68 + 2 * a] = _rel(ref_com[i, ka, 0], ref_com[i, ka, 1], ox, oy, c, s)
-            o[73 + 2 * a], o[74 + 2 * a] = _rel(ref_zmp[i, ka, 0], ref_zmp[i, ka, 1], ox, oy, c, s)
+            oz = 67 + 2 * (ahead.shape[0] + a)
+            o[oz], o[oz + 1] = _rel(ref_zmp[i, ka, 0], ref_zmp[i, ka, 1], ox, oy, c, s)
         # reward terms
         if contact:
             ez = (m[3] - ref_zmp[i, ki, 0]) ** 2 + (m[4] - ref_zmp[i, ki, 1]) ** 2

@@ -33,7 +33,7 @@ ENV_YAML = CONFIG_DIR / "env.yaml"
 
 ACTION_MODES = ("residual", "absolute", "torque")
 REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
-LOOKAHEAD = (0.1, 0.2, 0.4)  # s: reference COG and ZMP ahead in the observation
+LOOKAHEAD = (0.0, 0.1, 0.2, 0.4)  # s: reference COG and ZMP now and ahead in the observation
 
 
 class EnvConfigError(ValueError):
@@ -381,8 +381,8 @@ OBS_LAYOUT: tuple[tuple[str, int, str], ...] = (
     ("foot_force", 2, "vertical floor force on the left and right foot / m g"),
     ("phase", 2, "gait stride phase φ: sin 2πφ, cos 2πφ"),
     ("next_steps", 6, "next two footsteps (x, y, yaw) relative to the stance sole"),
-    ("ref_com_ahead", 6, "reference COG (x, y) at +0.1, +0.2, +0.4 s, stance-sole frame"),
-    ("ref_zmp_ahead", 6, "reference ZMP (x, y) at +0.1, +0.2, +0.4 s, stance-sole frame"),
+    ("ref_com_ahead", 8, "reference COG (x, y) now and at +0.1, +0.2, +0.4 s, stance-sole frame"),
+    ("ref_zmp_ahead", 8, "reference ZMP (x, y) now and at +0.1, +0.2, +0.4 s, stance-sole frame"),
     ("ref_joint_pos", 21, "reference joint angles now (rad)"),
 )
 

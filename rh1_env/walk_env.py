@@ -24,7 +24,7 @@ compiled calls, the reference targets advancing every 5 ms inside the step.
 
 ## Observation space
 
-``Box(-inf, inf, (100,), float32)``; ``env.unwrapped.observation_structure`` maps names to slices.
+``Box(-inf, inf, (104,), float32)``; ``env.unwrapped.observation_structure`` maps names to slices.
 
 | index | name | meaning |
 |---|---|---|
@@ -39,9 +39,9 @@ compiled calls, the reference targets advancing every 5 ms inside the step.
 | 57–58 | foot_force | vertical floor force on the left, right foot / m g |
 | 59–60 | phase | sin, cos of the stride phase |
 | 61–66 | next_steps | next two footsteps (x, y, yaw) relative to the stance sole |
-| 67–72 | ref_com_ahead | reference COG (x, y) at +0.1, +0.2, +0.4 s, stance frame |
-| 73–78 | ref_zmp_ahead | reference ZMP (x, y) at +0.1, +0.2, +0.4 s, stance frame |
-| 79–99 | ref_joint_pos | reference joint angles now |
+| 67–74 | ref_com_ahead | reference COG (x, y) now and at +0.1, +0.2, +0.4 s, stance frame |
+| 75–82 | ref_zmp_ahead | reference ZMP (x, y) now and at +0.1, +0.2, +0.4 s, stance frame |
+| 83–103 | ref_joint_pos | reference joint angles now |
 
 The stance sole is the reference's support foot (in double support, the next one).
 
@@ -89,7 +89,7 @@ shape of ``configs/env.yaml`` (the default), every field of which can also be gi
 
 ## Version history
 
-* v0: first version.
+* v0: first version (before release the observation gained the reference COG and ZMP *now*: 104 numbers).
 """
 
 from __future__ import annotations

@@ -45,9 +45,9 @@ def test_registered_spaces_and_observation_table() -> None:
     env = make()
     assert env.spec.id == "Rh1Walk-v0" and env.spec.max_episode_steps == rh1_env.MAX_EPISODE_STEPS
     assert env.action_space.shape == (21,) and env.action_space.dtype == np.float32
-    assert env.observation_space.shape == (OBS_SIZE,) == (100,)
+    assert env.observation_space.shape == (OBS_SIZE,) == (104,)
     obs, _ = env.reset(seed=0)
-    assert obs.dtype == np.float32 and obs.shape == (100,)
+    assert obs.dtype == np.float32 and obs.shape == (104,)
     s = env.unwrapped.observation_structure
     assert sum(sl.stop - sl.start for sl in s.values()) == OBS_SIZE and list(s) == [n for n, _, _ in OBS_LAYOUT]
     # gravity points down in a level pelvis; the first reference joint angles are the start pose
@@ -170,13 +170,40 @@ def test_sb3_adapter_reports_terminal_observations() -> None:
     env = SB3VecEnv(2, max_episode_steps=20, gait_ranges=SHORT)
     env.seed(1)
     obs = env.reset()
-    assert obs.shape == (2, 100)
+    assert obs.shape == (2, 104)
     rng = np.random.default_rng(0)
     seen = 0
     for _ in range(25):
         obs, _, done, infos = env.step(rng.uniform(-0.3, 0.3, (2, 21)))
         for i in np.flatnonzero(done):
             seen += 1
-            assert infos[i]["terminal_observation"].shape == (100,)
+            assert infos[i]["terminal_observation"].shape == (104,)
             assert isinstance(infos[i]["TimeLimit.truncated"], bool)
     assert seen >= 2
+
+
+def test_scripted_policy_on_observations_tracks_the_zmp_better_than_the_zero_action() -> None:
+    from agents.scripted import ScriptedPolicy
+
+    env = gym.make("Rh1Walk-v0")
+    policy = ScriptedPolicy(env)
+    totals = {}
+    for name in ("zero", "scripted"):
+        ret = zmp = 0.0
+        for seed in (3, 4):
+            obs, _ = env.reset(seed=seed)
+            policy.reset()
+            while True:
+                a = np.zeros(env.action_space.shape) if name == "zero" else policy(obs)
+                assert a.shape == env.action_space.shape and np.all(np.abs(a) <= 1.0)
+                obs, r, term, trunc, info = env.step(a)
+                ret += r
+                zmp += info["reward_zmp"]
+                assert not term
+                if trunc:
+                    break
+        totals[name] = (ret, zmp)
+    assert totals["scripted"][1] > totals["zero"][1]
+    assert totals["scripted"][0] > totals["zero"][0]
+    with pytest.raises(ValueError, match="action_mode='residual'"):
+        ScriptedPolicy(gym.make("Rh1Walk-v0", action_mode="torque"))
