@@ -218,7 +218,9 @@ class ScriptedPolicy:
             raise ValueError(f"ScriptedPolicy needs action_mode='residual', got {cfg.action_mode!r}")
         from rh1_env.core import observation_structure
 
-        self.gains = ScriptedGains() if gains is None else gains
+        # At the env's 50 Hz the filter runs 4× slower than the controller's 5 ms: half its bandwidth
+        # (leak 10/s) keeps the loop as damped (12 seeded episodes: no falls; 20/s: one fall).
+        self.gains = ScriptedGains(leak=10.0) if gains is None else gains
         self.model = m = core.model
         self.scale = float(cfg.residual_scale)
         self.dt = float(core.control_dt)
