@@ -118,13 +118,14 @@ class ScriptedZMPController:
             self.stabilize(k, q_target)
         self.sim.step(self.tau_ff[k], n_substeps=self.substeps, q_target=q_target)
 
-    def run(self, duration: float | None = None) -> dict:
-        """Play the gait (or ``duration`` seconds); returns logged arrays."""
+    def run(self, duration: float | None = None, on_step=None, progress=None) -> dict:
+        """Play the gait (or ``duration`` seconds); returns logged arrays. ``on_step(sim)`` is
+        called after every control period (a recorder, say); ``progress(done, total)`` too."""
         T = self.ref.duration if duration is None else duration
         n = round(T / self.ref.dt)
         log = {k: [] for k in ("t", "q", "com", "zmp", "zmp_valid", "foot_fz")}
         diverged = False
-        for _ in range(n):
+        for i in range(n):
             try:
                 self.step()
             except dyn.SimulationDiverged:
@@ -138,6 +139,10 @@ class ScriptedZMPController:
             log["zmp"].append(np.zeros(3) if z is None else z)
             log["zmp_valid"].append(z is not None)
             log["foot_fz"].append(sim.foot_forces()[:, 2].copy())
+            if on_step is not None:
+                on_step(sim)
+            if progress is not None:
+                progress(i + 1, n)
         out = {k: np.array(v) for k, v in log.items()}
         out["diverged"] = diverged
         return out

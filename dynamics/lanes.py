@@ -1018,6 +1018,24 @@ def load_program(prog: LaneProgram):
     return mod
 
 
+_PROGRAMS: dict[bytes, tuple[object, int]] = {}
+
+
+def program_for(model: Model, groups: np.ndarray, group_sphere: np.ndarray, cp_local: np.ndarray,
+                cp_foot: np.ndarray) -> tuple[object, int]:
+    """(compiled module, n_slots) for a model and contact set, generated once per process."""
+    h = hashlib.sha1()
+    for a in (model.topology, model.body_kin, model.gravity, groups, group_sphere, cp_local, cp_foot):
+        h.update(np.ascontiguousarray(a).tobytes())
+        h.update(str(np.shape(a)).encode())
+    key = h.digest()
+    hit = _PROGRAMS.get(key)
+    if hit is None:
+        prog = LaneProgram(model, groups, group_sphere, cp_local, cp_foot)
+        hit = _PROGRAMS[key] = (load_program(prog), prog.n_slots)
+    return hit
+
+
 def pack_params(dt: float, max_speed: float, floor: np.ndarray, jparams: np.ndarray) -> np.ndarray:
     """P for the generated kernels: dt, max_speed, the packed floor (FP_*), jparams row by row (JP_*)."""
     if jparams.shape[1] != 8:

@@ -51,7 +51,7 @@ from .crba import crba
 from .integrators import dexpinv_into, integrate_into
 from .kinematics import forward_kinematics
 from .lagrangian import potential_energy
-from .lanes import LC, LaneProgram, load_program, pack_params
+from .lanes import LC, pack_params, program_for
 from .model import KIN_H, KIN_MASS, Model, rh1_model
 from .rnea import base_transform
 
@@ -1101,9 +1101,9 @@ class BatchSimulator:
     def _lane_kernels(self):
         """The generated SIMD substep module for this model and contact set (:mod:`dynamics.lanes`)."""
         if self._lanes is None:
-            prog = LaneProgram(self.model, self._groups, self._group_sphere, self._cp_local, self._cp_foot)
-            self._lanes = load_program(prog)
-            self._lane_work = np.zeros(((self.num_robots + LC - 1) // LC, prog.n_slots * LC))
+            self._lanes, n_slots = program_for(self.model, self._groups, self._group_sphere, self._cp_local,
+                                               self._cp_foot)
+            self._lane_work = np.zeros(((self.num_robots + LC - 1) // LC, n_slots * LC))
         return self._lanes
 
     def _step_lanes(self, tau_seq: Array, target_seq: Array, n_substeps: int) -> None:

@@ -1,0 +1,512 @@
+"""Rerun logging of Rh-1 episodes: the robot, COG, ZMP, support polygon, footprints, reaction forces.
+
+:class:`EpisodeRecorder` takes frames from a :class:`dynamics.Simulator` or one robot of a
+:class:`dynamics.BatchSimulator` (``record``), buffers them, and writes the whole episode to
+Rerun as columns (``send_columns``, one chunk per entity) when it is closed, so logging
+costs a copy per frame while the episode runs. :class:`RerunRecorderWrapper` records a
+``Rh1Walk-v0`` episode per reset (reward terms included); the env's ``render_mode="rerun"``
+uses it. ``rh1 demo`` and ``rh1 view`` (:mod:`agents.cli`) are the command-line front ends.
+
+Entities (timeline ``sim_time``, a duration; static ones logged once):
+
+=================================  ===========================================================
+``world/floor``                    the floor plate (static)
+``world/footprints``               planned footprints (static, with a reference)
+``world/reference/zmp_path``       the reference ZMP path (static, with a reference)
+``world/robot/<body>``             each body's pose (Transform3D), its shapes from the URDF's
+                                   visual elements under it (static boxes, cylinders, spheres)
+``world/cog``, ``world/cog_trail`` the COG and its last ``trail`` seconds
+``world/zmp``, ``world/zmp_ref``   measured ZMP (centre of pressure; frames with floor contact)
+                                   and the reference ZMP
+``world/support_polygon``          convex hull of the contact points that carry load
+``world/forces/<foot frame>``      each foot's total floor force at its centre of pressure
+``world/forces/points``            per contact point (``contact_points=True``)
+``plots/zmp/{x,y}[_ref]``          ZMP against the reference (paper Fig. 9)
+``plots/cog/{x,y}[_ref]``          COG against the reference
+``plots/force/<foot frame>``       vertical reaction force per foot (paper Fig. 10)
+``plots/reward/<term>``            reward terms (env episodes)
+=================================  ===========================================================
+
+Sinks: ``sink="file"`` (default; ``path``), ``"spawn"`` (a local viewer) or ``"serve"``
+(a gRPC server and the web viewer). Written against rerun-sdk 0.41.
+"""
+
+from __future__ import annotations
+
+import uuid
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+import dynamics as dyn
+
+Array = NDArray[np.float64]
+SINKS = ("file", "spawn", "serve")
+COLORS = {
+    "zmp": (230, 60, 50),
+    "zmp_ref": (30, 30, 30),
+    "cog": (40, 90, 230),
+    "cog_ref": (120, 150, 250),
+    "polygon": (60, 170, 90),
+    "footprint": (150, 150, 150),
+    "force": (240, 160, 20),
+}
+PALETTE = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189), (140, 86, 75),
+           (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207)]
+
+
+def _rerun():
+    try:
+        import rerun as rr
+        import rerun.blueprint as rrb
+    except ImportError as e:  # pragma: no cover - the viz extra is missing
+        raise ImportError('Rerun logging needs rerun-sdk: pip install -e ".[viz]"') from e
+    return rr, rrb
+
+
+@njit(cache=True)
+def hull_rings(points: Array, mask: NDArray, out: Array, lengths: NDArray) -> None:
+    """Per frame k: the closed convex hull (counter-clockwise, Andrew's monotone chain) of the 2-D
+    points[k, mask[k]] into out[k, :lengths[k]] (first point repeated at the end; fewer than
+    three points: the points themselves)."""
+    nf, npts = points.shape[0], points.shape[1]
+    idx = np.empty(npts, np.int64)
+    hull = np.empty(2 * npts + 1, np.int64)
+    for k in range(nf):
+        m = 0
+        for i in range(npts):
+            if mask[k, i]:
+                # insertion sort by (x, y)
+                j = m
+                while j > 0 and (points[k, idx[j - 1], 0] > points[k, i, 0] or (
+                        points[k, idx[j - 1], 0] == points[k, i, 0] and points[k, idx[j - 1], 1] > points[k, i, 1])):
+                    idx[j] = idx[j - 1]
+                    j -= 1
+                idx[j] = i
+                m += 1
+        if m < 3:
+            for j in range(m):
+                out[k, j, 0] = points[k, idx[j], 0]
+                out[k, j, 1] = points[k, idx[j], 1]
+            lengths[k] = m
+            continue
+        h = 0
+        for t in range(2):  # lower hull, then upper hull
+            start = h
+            for jj in range(m):
+                j = jj if t == 0 else m - 1 - jj
+                p = idx[j]
+                while h >= start + 2:
+                    a, b = hull[h - 2], hull[h - 1]
+                    cr = (points[k, b, 0] - points[k, a, 0]) * (points[k, p, 1] - points[k, a, 1]) - (
+                        points[k, b, 1] - points[k, a, 1]) * (points[k, p, 0] - points[k, a, 0])
+                    if cr > 1e-12:
+                        break
+                    h -= 1
+                hull[h] = p
+                h += 1
+            h -= 1  # the last point of each half starts the other
+        for j in range(h):
+            out[k, j, 0] = points[k, hull[j], 0]
+            out[k, j, 1] = points[k, hull[j], 1]
+        out[k, h, 0] = out[k, 0, 0]
+        out[k, h, 1] = out[k, 0, 1]
+        lengths[k] = h + 1
+
+
+@njit(cache=True)
+def quat_kernel(R: Array, out: Array) -> None:
+    """out[k] = the unit quaternion (x, y, z, w) of the rotation R[k] (3 × 3), Shepperd's method
+    (the largest of w, x, y, z from the trace, the others from the off-diagonal sums)."""
+    for k in range(R.shape[0]):
+        m = R[k]
+        tr = m[0, 0] + m[1, 1] + m[2, 2]
+        if tr > m[0, 0] and tr > m[1, 1] and tr > m[2, 2]:
+            s = 2.0 * np.sqrt(1.0 + tr)
+            x, y, z, w = (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s
+        elif m[0, 0] >= m[1, 1] and m[0, 0] >= m[2, 2]:
+            s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
+            x, y, z, w = 0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s
+        elif m[1, 1] >= m[2, 2]:
+            s = 2.0 * np.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
+            x, y, z, w = (m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s
+        else:
+            s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
+            x, y, z, w = (m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s
+        nrm = np.sqrt(x * x + y * y + z * z + w * w)
+        out[k, 0], out[k, 1], out[k, 2], out[k, 3] = x / nrm, y / nrm, z / nrm, w / nrm
+
+
+@njit(cache=True)
+def shape_poses(world: Array, body: NDArray, placement: Array, centers: Array, quats: Array) -> None:
+    """World pose of shapes fixed on bodies, per frame: T = T_body · placement (paper eq. 8's g_st);
+    world[k, b] = (R row-major, p); out rows k·K + s (K shapes): centre and quaternion (x, y, z, w)."""
+    n, K = world.shape[0], body.shape[0]
+    R = np.empty((1, 3, 3))
+    for k in range(n):
+        for s in range(K):
+            w = world[k, body[s]]
+            P = placement[s]
+            for i in range(3):
+                for j in range(3):
+                    R[0, i, j] = w[3 * i] * P[0, j] + w[3 * i + 1] * P[1, j] + w[3 * i + 2] * P[2, j]
+                centers[k * K + s, i] = w[3 * i] * P[0, 3] + w[3 * i + 1] * P[1, 3] + w[3 * i + 2] * P[2, 3] + w[9 + i]
+            quat_kernel(R, quats[k * K + s : k * K + s + 1])
+
+
+@njit(cache=True)
+def sphere_bottoms(world: Array, body: NDArray, local: Array, radius: Array, out: Array) -> None:
+    """World position of the lowest point of contact spheres per frame: R_b c + p_b − ρ e_z."""
+    for k in range(world.shape[0]):
+        for s in range(body.shape[0]):
+            w = world[k, body[s]]
+            for i in range(3):
+                out[k, s, i] = w[3 * i] * local[s, 0] + w[3 * i + 1] * local[s, 1] + w[3 * i + 2] * local[s, 2] + w[9 + i]
+            out[k, s, 2] -= radius[s]
+
+
+def _quat_xyzw(R: Array) -> Array:
+    """Unit quaternions (x, y, z, w) of rotation matrices (..., 3, 3): (M, 4)."""
+    R = np.ascontiguousarray(R, dtype=np.float64).reshape(-1, 3, 3)
+    out = np.empty((R.shape[0], 4))
+    quat_kernel(R, out)
+    return out
+
+
+class EpisodeRecorder:
+    """Buffers the frames of one episode and writes them to Rerun on :meth:`close` (module doc).
+
+    ``model``/``contacts`` default to those of the first simulator recorded. ``trail`` is the
+    COG trail in seconds; ``force_scale`` the arrow length per newton (m/N).
+    """
+
+    def __init__(
+        self,
+        path: str | Path | None = "runs/episode.rrd",
+        *,
+        sink: str = "file",
+        application_id: str = "rh1_walk",
+        recording_name: str | None = None,
+        reference=None,
+        contact_points: bool = False,
+        trail: float = 2.0,
+        force_scale: float = 1e-3,
+    ) -> None:
+        if sink not in SINKS:
+            raise ValueError(f"sink must be one of {SINKS}, got {sink!r}")
+        if sink == "file" and path is None:
+            raise ValueError("sink='file' needs a path")
+        if not (trail >= 0.0 and force_scale > 0.0):
+            raise ValueError("trail must be ≥ 0 and force_scale > 0")
+        self.path = None if path is None else Path(path)
+        self.sink = sink
+        self.application_id = application_id
+        self.recording_name = recording_name
+        self.reference = reference
+        self.contact_points = contact_points
+        self.trail = float(trail)
+        self.force_scale = float(force_scale)
+        self._n = 0
+        self._capacity = 1024
+        self._t = np.zeros(0)
+        self._rewards: dict[str, list] = {}
+        self._batch = None
+        self.url: str | None = None
+
+    def __len__(self) -> int:
+        return self._n
+
+    # -- buffering ----------------------------------------------------------------------
+    def record(self, sim, robot: int = 0, rewards: dict[str, float] | None = None) -> None:
+        """Buffer the current frame of ``sim`` (a Simulator, or robot ``robot`` of a BatchSimulator)."""
+        batch = getattr(sim, "batch", sim)
+        if batch is not self._batch:
+            self._start(batch)
+        k = self._n
+        if k == self._t.shape[0]:
+            self._grow()
+        r = robot
+        self._t[k] = batch.time[r]
+        self._q[k] = batch.states[r, : self._nq]
+        self._meas[k] = batch.measurements[r]
+        self._world[k] = batch._world[r]  # every body's world pose (R, p), from the step's report
+        self._cf[k] = batch.contact_force[r]
+        self._n = k + 1
+        if rewards is not None:
+            for key, v in rewards.items():
+                col = self._rewards.setdefault(key, [np.nan] * k)
+                col += [np.nan] * (k - len(col))
+                col.append(float(v))
+
+    def reserve(self, frames: int) -> None:
+        """Room for ``frames`` frames up front (the buffers otherwise double as they fill)."""
+        self._capacity = max(int(frames), 1)
+
+    def _start(self, batch) -> None:
+        if self._batch is not None:
+            if batch.model is not self._batch.model:
+                raise ValueError("record: every frame of an episode must come from one model")
+            self._batch = batch
+            return
+        self._batch = batch
+        m, cap = batch.model, self._capacity
+        self._nq = m.nq
+        self._t, self._q = np.zeros(cap), np.zeros((cap, m.nq))
+        self._meas = np.zeros((cap, batch.measurements.shape[1]))
+        self._world, self._cf = np.zeros((cap, m.nbodies, 12)), np.zeros((cap, batch.contacts.count, 3))
+
+    def _grow(self) -> None:
+        for name in ("_t", "_q", "_meas", "_world", "_cf"):
+            a = getattr(self, name)
+            setattr(self, name, np.concatenate([a, np.zeros_like(a)]))
+
+    # -- writing --------------------------------------------------------------------------
+    def _stream(self):
+        rr, rrb = _rerun()
+        rec = rr.RecordingStream(self.application_id, recording_id=str(uuid.uuid4()))
+        bp = self.blueprint()
+        if self.sink == "file":
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            rec.save(self.path, default_blueprint=bp)
+        elif self.sink == "spawn":
+            rec.spawn(default_blueprint=bp)
+        else:
+            self.url = rec.serve_grpc(default_blueprint=bp)
+            rr.serve_web_viewer(connect_to=self.url, open_browser=False)
+        if self.recording_name:
+            rec.send_recording_name(self.recording_name)
+        return rr, rec
+
+    def blueprint(self):
+        """The default layout: the 3-D scene beside the ZMP, COG, force and reward plots."""
+        _, rrb = _rerun()
+        plots = [
+            rrb.TimeSeriesView(name="ZMP (m)", origin="/plots/zmp"),
+            rrb.TimeSeriesView(name="COG (m)", origin="/plots/cog"),
+            rrb.TimeSeriesView(name="vertical reaction force (N)", origin="/plots/force"),
+        ]
+        if self._rewards:
+            plots.append(rrb.TimeSeriesView(name="reward terms", origin="/plots/reward"))
+        return rrb.Blueprint(
+            rrb.Horizontal(rrb.Spatial3DView(name="Rh-1", origin="/world"), rrb.Vertical(*plots), column_shares=[3, 2]),
+            collapse_panels=True,
+        )
+
+    def close(self) -> Path | str | None:
+        """Write the episode (static scene, then every entity as columns); returns the file or URL."""
+        if not self._n:
+            raise RuntimeError("close: no frames recorded")
+        rr, rec = self._stream()
+        batch = self._batch
+        m = batch.model
+        n = self._n
+        f = {"t": self._t[:n], "q": self._q[:n], "meas": self._meas[:n], "world": self._world[:n], "cf": self._cf[:n]}
+        nf = len(batch.contacts.frames)
+        meas = f["meas"]
+        f["com"], f["zmp"], f["contact"] = meas[:, 0:3], meas[:, 3:6], meas[:, 6] > 0.0
+        f["foot_force"] = meas[:, 7 : 7 + 3 * nf].reshape(n, nf, 3)
+        times = rr.TimeColumn("sim_time", duration=f["t"])
+        h = batch.floor.height
+
+        def series(path: str, columns: list[tuple[str, Array, tuple]]) -> None:
+            """Several scalar series in one entity (a row per frame; NaN where a series has no value)."""
+            rec.log(path, rr.SeriesLines(colors=[c for _, _, c in columns], names=[nm for nm, _, _ in columns],
+                                         widths=[1.5] * len(columns)), static=True)
+            vals = np.column_stack([v for _, v, _ in columns]).ravel()
+            rec.send_columns(path, indexes=[times], columns=rr.Scalars.columns(scalars=vals).partition([len(columns)] * n))
+
+        # static scene
+        rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        x0, x1 = f["q"][:, 0].min() - 1.0, f["q"][:, 0].max() + 1.0
+        y0, y1 = f["q"][:, 1].min() - 1.0, f["q"][:, 1].max() + 1.0
+        rec.log("world/floor", rr.Boxes3D(mins=[[x0, y0, h - 0.01]], sizes=[[x1 - x0, y1 - y0, 0.01]],
+                                          colors=[(200, 200, 195)], fill_mode="solid"), static=True)
+        ref = self.reference
+        if ref is not None:
+            from rh1_env.gait.footsteps import foot_corners
+
+            p = ref.params
+            strips = [np.column_stack([(c := foot_corners(fs.x, fs.y, fs.yaw, p.foot_length, p.foot_width))[[0, 1, 2, 3, 0]],
+                                       np.full(5, h + 1e-3)]) for fs in ref.plan.footsteps]
+            rec.log("world/footprints", rr.LineStrips3D(strips, colors=[COLORS["footprint"]], radii=[0.003]), static=True)
+            rec.log("world/reference/zmp_path", rr.LineStrips3D([np.column_stack([ref.zmp, np.full(len(ref.zmp), h + 2e-3)])],
+                                                                colors=[COLORS["zmp_ref"]], radii=[0.002]), static=True)
+        # the robot: its URDF visual shapes posed in the world each frame, one entity per kind
+        wd = np.ascontiguousarray(f["world"])
+        pw = wd[:, :, 9:12]
+        kinds = {"box": [], "cylinder": [], "sphere": []}
+        for g in m.geometries:
+            if g.role == "visual" and g.kind in kinds:
+                kinds[g.kind].append(g)
+        for kind, geoms in kinds.items():
+            if not geoms:
+                continue
+            body = np.array([g.body for g in geoms], dtype=np.int64)
+            centers, quats = np.empty((n * len(geoms), 3)), np.empty((n * len(geoms), 4))
+            shape_poses(wd, body, np.stack([g.placement for g in geoms]), centers, quats)
+            colors = [tuple(int(255 * c) for c in g.rgba[:3]) if g.rgba else (210, 210, 215) for g in geoms]
+            parts = [len(geoms)] * n
+            path = f"world/robot/{kind}es" if kind == "box" else f"world/robot/{kind}s"
+            if kind == "box":
+                cols = rr.Boxes3D.columns(centers=centers, quaternions=quats)
+                rec.log(path, rr.Boxes3D.from_fields(half_sizes=[np.array(g.size) / 2 for g in geoms], colors=colors,
+                                                     fill_mode="solid"), static=True)
+            elif kind == "cylinder":
+                cols = rr.Cylinders3D.columns(centers=centers, quaternions=quats)
+                rec.log(path, rr.Cylinders3D.from_fields(radii=[g.size[0] for g in geoms], lengths=[g.size[1] for g in geoms],
+                                                         colors=colors, fill_mode="solid"), static=True)
+            else:
+                cols = rr.Ellipsoids3D.columns(centers=centers, quaternions=quats)
+                rec.log(path, rr.Ellipsoids3D.from_fields(half_sizes=[[g.size[0]] * 3 for g in geoms], colors=colors,
+                                                          fill_mode="solid"), static=True)
+            rec.send_columns(path, indexes=[times], columns=cols.partition(parts))
+        rec.send_columns("world/robot/pelvis", indexes=[times],
+                         columns=rr.Points3D.columns(positions=pw[:, 0]))  # the base origin, for picking
+        rec.log("world/robot/pelvis", rr.Points3D.from_fields(radii=[0.01], colors=[(0, 0, 0)]), static=True)
+        cps = batch.contacts
+        loaded = f["cf"][:, :, 2] > 0.0
+        used = np.flatnonzero(loaded.any(axis=0))  # points that ever carry load
+        cpu = np.empty((n, len(used), 3))
+        sphere_bottoms(wd, cps.body[used].astype(np.int64), np.ascontiguousarray(cps.local[used]),
+                       np.ascontiguousarray(cps.radius[used]), cpu)
+        cp = np.zeros((n, cps.count, 3))
+        cp[:, used] = cpu
+        f["cp"] = cp
+
+        # COG, ZMP, support polygon, forces
+        com, zmp, contact = f["com"], f["zmp"], f["contact"]
+        rec.send_columns("world/cog", indexes=[times], columns=rr.Points3D.columns(positions=com))
+        rec.log("world/cog", rr.Points3D.from_fields(colors=[COLORS["cog"]], radii=[0.02]), static=True)
+        # the trail: the last `trail` seconds, a point every ≥ 20 ms, updated every ≥ 0.1 s
+        dt = float(np.median(np.diff(f["t"]))) if n > 1 else 1.0
+        every = max(1, int(round(0.02 / dt)))
+        span = max(1, int(round(self.trail / dt)))
+        rows = np.arange(0, n, max(every, int(round(0.1 / dt))))
+        trail = [com[max(0, k - span) : k + 1 : every] for k in rows]
+        rec.send_columns("world/cog_trail", indexes=[rr.TimeColumn("sim_time", duration=f["t"][rows])],
+                         columns=rr.LineStrips3D.columns(strips=trail))
+        rec.log("world/cog_trail", rr.LineStrips3D.from_fields(colors=[COLORS["cog"]], radii=[0.004]), static=True)
+        zt = rr.TimeColumn("sim_time", duration=f["t"][contact])
+        rec.send_columns("world/zmp", indexes=[zt], columns=rr.Points3D.columns(positions=zmp[contact]))
+        rec.log("world/zmp", rr.Points3D.from_fields(colors=[COLORS["zmp"]], radii=[0.015]), static=True)
+        rings = np.zeros((n, 2 * len(used) + 2, 2))
+        lengths = np.zeros(n, np.int64)
+        hull_rings(np.ascontiguousarray(cpu[:, :, :2]), np.ascontiguousarray(loaded[:, used]), rings, lengths)
+        rings = rings[:, : max(1, lengths.max())]
+        rings3 = np.concatenate([rings, np.full(rings.shape[:2] + (1,), h + 3e-3)], axis=2)
+        # a row where the polygon changed (by 1 mm or its vertices), as the viewer shows the latest
+        live = np.arange(rings.shape[1])[None, :] < lengths[:, None]
+        moved = (np.abs(np.diff(rings, axis=0)).max(axis=2) * live[1:]).max(axis=1) > 1e-3
+        keep = np.concatenate([[0], 1 + np.flatnonzero(moved | (np.diff(lengths) != 0))])
+        polys = [rings3[k, : lengths[k]] for k in keep]
+        rec.send_columns("world/support_polygon", indexes=[rr.TimeColumn("sim_time", duration=f["t"][keep])],
+                         columns=rr.LineStrips3D.columns(strips=polys))
+        rec.log("world/support_polygon", rr.LineStrips3D.from_fields(colors=[COLORS["polygon"]], radii=[0.004]),
+                static=True)
+        feet = batch.contacts.frames
+        foot_of = batch.contacts.foot
+        for j, name in enumerate(feet):
+            sel = foot_of == j
+            fz = np.where(loaded[:, sel], f["cf"][:, sel, 2], 0.0)
+            tot = fz.sum(axis=1)
+            cop = (fz[:, :, None] * f["cp"][:, sel]).sum(axis=1) / np.where(tot > 0, tot, 1.0)[:, None]
+            cop[tot <= 0] = np.nan
+            ok = tot > 0
+            ft = rr.TimeColumn("sim_time", duration=f["t"][ok])
+            rec.send_columns(f"world/forces/{name}", indexes=[ft],
+                             columns=rr.Arrows3D.columns(origins=cop[ok], vectors=self.force_scale * f["foot_force"][ok, j]))
+            rec.log(f"world/forces/{name}", rr.Arrows3D.from_fields(colors=[COLORS["force"]], radii=[0.008]), static=True)
+        series("plots/force", [(f"{name} f_z", f["foot_force"][:, j, 2], PALETTE[j % len(PALETTE)])
+                               for j, name in enumerate(feet)])
+        if self.contact_points:
+            nc = f["cp"].shape[1]
+            rec.send_columns("world/forces/points", indexes=[times],
+                             columns=rr.Arrows3D.columns(origins=f["cp"].reshape(-1, 3),
+                                                         vectors=self.force_scale * f["cf"].reshape(-1, 3)).partition([nc] * n))
+
+        # time series against the reference (paper Fig. 9)
+        zx = np.where(contact, zmp[:, 0], np.nan)
+        zy = np.where(contact, zmp[:, 1], np.nan)
+        zmp_cols = [("ZMP x", zx, COLORS["zmp"]), ("ZMP y", zy, (250, 140, 120))]
+        cog_cols = [("COG x", com[:, 0], COLORS["cog"]), ("COG y", com[:, 1], COLORS["cog_ref"])]
+        if ref is not None:
+            idx = np.clip(np.round(f["t"] / ref.dt).astype(np.int64), 0, len(ref.t) - 1)  # ReferenceGait.index
+            zr = np.column_stack([ref.zmp[idx], np.full(n, h)])
+            rec.send_columns("world/zmp_ref", indexes=[times], columns=rr.Points3D.columns(positions=zr))
+            rec.log("world/zmp_ref", rr.Points3D.from_fields(colors=[COLORS["zmp_ref"]], radii=[0.012]), static=True)
+            zmp_cols += [("ZMP x reference", ref.zmp[idx, 0], COLORS["zmp_ref"]),
+                         ("ZMP y reference", ref.zmp[idx, 1], (110, 110, 110))]
+            cog_cols += [("COG x reference", ref.com[idx, 0], (20, 40, 120)),
+                         ("COG y reference", ref.com[idx, 1], (70, 90, 160))]
+        series("plots/zmp", zmp_cols)
+        series("plots/cog", cog_cols)
+        if self._rewards:
+            series("plots/reward", [(k, np.array(col + [np.nan] * (n - len(col))), PALETTE[j % len(PALETTE)])
+                                    for j, (k, col) in enumerate(self._rewards.items())])
+        rec.flush()
+        if self.sink == "file":
+            rec.disconnect()
+        self._n, self._rewards = 0, {}
+        return self.path if self.sink == "file" else self.url
+
+
+def record_controller(controller, recorder: EpisodeRecorder, duration: float | None = None,
+                      progress=None) -> dict:
+    """Run a :class:`agents.scripted.ScriptedZMPController` and record every control period."""
+    recorder.reference = controller.ref if recorder.reference is None else recorder.reference
+    recorder.reserve(round((controller.ref.duration if duration is None else duration) / controller.ref.dt) + 2)
+    return controller.run(duration, on_step=lambda sim: recorder.record(sim), progress=progress)
+
+
+class RerunRecorderWrapper(gym.Wrapper):
+    """Records each ``Rh1Walk-v0`` episode (one ``.rrd`` per episode) with its reward terms.
+
+    ``path`` may contain ``{episode}`` (default ``runs/rerun/episode_{episode:03d}.rrd``); with
+    ``sink="spawn"`` or ``"serve"`` each episode goes to the viewer instead. The episode in
+    progress is written at the next reset and at ``close``.
+    """
+
+    def __init__(self, env, path: str | Path = "runs/rerun/episode_{episode:03d}.rrd", *, sink: str = "file",
+                 **recorder_kwargs: Any) -> None:
+        super().__init__(env)
+        if not hasattr(env.unwrapped, "core"):
+            raise TypeError("RerunRecorderWrapper records Rh1Walk-v0 environments")
+        if sink not in SINKS:
+            raise ValueError(f"sink must be one of {SINKS}, got {sink!r}")
+        self.path = str(path)
+        self.sink = sink
+        self.kwargs = recorder_kwargs
+        self.episode = -1
+        self.recorder: EpisodeRecorder | None = None
+        self.written: list = []
+
+    def _flush(self) -> None:
+        if self.recorder is not None and len(self.recorder):
+            self.written.append(self.recorder.close())
+        self.recorder = None
+
+    def reset(self, **kwargs):
+        self._flush()
+        obs, info = self.env.reset(**kwargs)
+        self.episode += 1
+        path = self.path.format(episode=self.episode) if self.sink == "file" else None
+        core = self.env.unwrapped.core
+        self.recorder = EpisodeRecorder(path, sink=self.sink, reference=self.env.unwrapped.reference,
+                                        recording_name=f"episode {self.episode}", **self.kwargs)
+        self.recorder.record(core.sim, 0)
+        return obs, info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        rewards = {k[len("reward_"):]: v for k, v in info.items() if k.startswith("reward_")}
+        rewards["total"] = reward
+        self.recorder.record(self.env.unwrapped.core.sim, 0, rewards)
+        return obs, reward, terminated, truncated, info
+
+    def close(self) -> None:
+        self._flush()
+        super().close()
