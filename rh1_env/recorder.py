@@ -42,8 +42,6 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-import dynamics as dyn
-
 Array = NDArray[np.float64]
 SINKS = ("file", "spawn", "serve")
 COLORS = {
@@ -55,8 +53,18 @@ COLORS = {
     "footprint": (150, 150, 150),
     "force": (240, 160, 20),
 }
-PALETTE = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189), (140, 86, 75),
-           (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207)]
+PALETTE = [
+    (31, 119, 180),
+    (255, 127, 14),
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (140, 86, 75),
+    (227, 119, 194),
+    (127, 127, 127),
+    (188, 189, 34),
+    (23, 190, 207),
+]
 
 
 def _rerun():
@@ -82,8 +90,10 @@ def hull_rings(points: Array, mask: NDArray, out: Array, lengths: NDArray) -> No
             if mask[k, i]:
                 # insertion sort by (x, y)
                 j = m
-                while j > 0 and (points[k, idx[j - 1], 0] > points[k, i, 0] or (
-                        points[k, idx[j - 1], 0] == points[k, i, 0] and points[k, idx[j - 1], 1] > points[k, i, 1])):
+                while j > 0 and (
+                    points[k, idx[j - 1], 0] > points[k, i, 0]
+                    or (points[k, idx[j - 1], 0] == points[k, i, 0] and points[k, idx[j - 1], 1] > points[k, i, 1])
+                ):
                     idx[j] = idx[j - 1]
                     j -= 1
                 idx[j] = i
@@ -103,7 +113,8 @@ def hull_rings(points: Array, mask: NDArray, out: Array, lengths: NDArray) -> No
                 while h >= start + 2:
                     a, b = hull[h - 2], hull[h - 1]
                     cr = (points[k, b, 0] - points[k, a, 0]) * (points[k, p, 1] - points[k, a, 1]) - (
-                        points[k, b, 1] - points[k, a, 1]) * (points[k, p, 0] - points[k, a, 0])
+                        points[k, b, 1] - points[k, a, 1]
+                    ) * (points[k, p, 0] - points[k, a, 0])
                     if cr > 1e-12:
                         break
                     h -= 1
@@ -165,7 +176,9 @@ def sphere_bottoms(world: Array, body: NDArray, local: Array, radius: Array, out
         for s in range(body.shape[0]):
             w = world[k, body[s]]
             for i in range(3):
-                out[k, s, i] = w[3 * i] * local[s, 0] + w[3 * i + 1] * local[s, 1] + w[3 * i + 2] * local[s, 2] + w[9 + i]
+                out[k, s, i] = (
+                    w[3 * i] * local[s, 0] + w[3 * i + 1] * local[s, 1] + w[3 * i + 2] * local[s, 2] + w[9 + i]
+                )
             out[k, s, 2] -= radius[s]
 
 
@@ -266,7 +279,7 @@ class EpisodeRecorder:
 
     # -- writing --------------------------------------------------------------------------
     def _stream(self):
-        rr, rrb = _rerun()
+        rr, _ = _rerun()
         rec = rr.RecordingStream(self.application_id, recording_id=str(uuid.uuid4()))
         bp = self.blueprint()
         if self.sink == "file":
@@ -314,27 +327,55 @@ class EpisodeRecorder:
 
         def series(path: str, columns: list[tuple[str, Array, tuple]]) -> None:
             """Several scalar series in one entity (a row per frame; NaN where a series has no value)."""
-            rec.log(path, rr.SeriesLines(colors=[c for _, _, c in columns], names=[nm for nm, _, _ in columns],
-                                         widths=[1.5] * len(columns)), static=True)
+            rec.log(
+                path,
+                rr.SeriesLines(
+                    colors=[c for _, _, c in columns], names=[nm for nm, _, _ in columns], widths=[1.5] * len(columns)
+                ),
+                static=True,
+            )
             vals = np.column_stack([v for _, v, _ in columns]).ravel()
-            rec.send_columns(path, indexes=[times], columns=rr.Scalars.columns(scalars=vals).partition([len(columns)] * n))
+            rec.send_columns(
+                path, indexes=[times], columns=rr.Scalars.columns(scalars=vals).partition([len(columns)] * n)
+            )
 
         # static scene
         rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         x0, x1 = f["q"][:, 0].min() - 1.0, f["q"][:, 0].max() + 1.0
         y0, y1 = f["q"][:, 1].min() - 1.0, f["q"][:, 1].max() + 1.0
-        rec.log("world/floor", rr.Boxes3D(mins=[[x0, y0, h - 0.01]], sizes=[[x1 - x0, y1 - y0, 0.01]],
-                                          colors=[(200, 200, 195)], fill_mode="solid"), static=True)
+        rec.log(
+            "world/floor",
+            rr.Boxes3D(
+                mins=[[x0, y0, h - 0.01]], sizes=[[x1 - x0, y1 - y0, 0.01]], colors=[(200, 200, 195)], fill_mode="solid"
+            ),
+            static=True,
+        )
         ref = self.reference
         if ref is not None:
             from rh1_env.gait.footsteps import foot_corners
 
             p = ref.params
-            strips = [np.column_stack([(c := foot_corners(fs.x, fs.y, fs.yaw, p.foot_length, p.foot_width))[[0, 1, 2, 3, 0]],
-                                       np.full(5, h + 1e-3)]) for fs in ref.plan.footsteps]
-            rec.log("world/footprints", rr.LineStrips3D(strips, colors=[COLORS["footprint"]], radii=[0.003]), static=True)
-            rec.log("world/reference/zmp_path", rr.LineStrips3D([np.column_stack([ref.zmp, np.full(len(ref.zmp), h + 2e-3)])],
-                                                                colors=[COLORS["zmp_ref"]], radii=[0.002]), static=True)
+            strips = [
+                np.column_stack(
+                    [
+                        foot_corners(fs.x, fs.y, fs.yaw, p.foot_length, p.foot_width)[[0, 1, 2, 3, 0]],
+                        np.full(5, h + 1e-3),
+                    ]
+                )
+                for fs in ref.plan.footsteps
+            ]
+            rec.log(
+                "world/footprints", rr.LineStrips3D(strips, colors=[COLORS["footprint"]], radii=[0.003]), static=True
+            )
+            rec.log(
+                "world/reference/zmp_path",
+                rr.LineStrips3D(
+                    [np.column_stack([ref.zmp, np.full(len(ref.zmp), h + 2e-3)])],
+                    colors=[COLORS["zmp_ref"]],
+                    radii=[0.002],
+                ),
+                static=True,
+            )
         # the robot: its URDF visual shapes posed in the world each frame, one entity per kind
         wd = np.ascontiguousarray(f["world"])
         pw = wd[:, :, 9:12]
@@ -353,26 +394,50 @@ class EpisodeRecorder:
             path = f"world/robot/{kind}es" if kind == "box" else f"world/robot/{kind}s"
             if kind == "box":
                 cols = rr.Boxes3D.columns(centers=centers, quaternions=quats)
-                rec.log(path, rr.Boxes3D.from_fields(half_sizes=[np.array(g.size) / 2 for g in geoms], colors=colors,
-                                                     fill_mode="solid"), static=True)
+                rec.log(
+                    path,
+                    rr.Boxes3D.from_fields(
+                        half_sizes=[np.array(g.size) / 2 for g in geoms], colors=colors, fill_mode="solid"
+                    ),
+                    static=True,
+                )
             elif kind == "cylinder":
                 cols = rr.Cylinders3D.columns(centers=centers, quaternions=quats)
-                rec.log(path, rr.Cylinders3D.from_fields(radii=[g.size[0] for g in geoms], lengths=[g.size[1] for g in geoms],
-                                                         colors=colors, fill_mode="solid"), static=True)
+                rec.log(
+                    path,
+                    rr.Cylinders3D.from_fields(
+                        radii=[g.size[0] for g in geoms],
+                        lengths=[g.size[1] for g in geoms],
+                        colors=colors,
+                        fill_mode="solid",
+                    ),
+                    static=True,
+                )
             else:
                 cols = rr.Ellipsoids3D.columns(centers=centers, quaternions=quats)
-                rec.log(path, rr.Ellipsoids3D.from_fields(half_sizes=[[g.size[0]] * 3 for g in geoms], colors=colors,
-                                                          fill_mode="solid"), static=True)
+                rec.log(
+                    path,
+                    rr.Ellipsoids3D.from_fields(
+                        half_sizes=[[g.size[0]] * 3 for g in geoms], colors=colors, fill_mode="solid"
+                    ),
+                    static=True,
+                )
             rec.send_columns(path, indexes=[times], columns=cols.partition(parts))
-        rec.send_columns("world/robot/pelvis", indexes=[times],
-                         columns=rr.Points3D.columns(positions=pw[:, 0]))  # the base origin, for picking
+        rec.send_columns(
+            "world/robot/pelvis", indexes=[times], columns=rr.Points3D.columns(positions=pw[:, 0])
+        )  # the base origin, for picking
         rec.log("world/robot/pelvis", rr.Points3D.from_fields(radii=[0.01], colors=[(0, 0, 0)]), static=True)
         cps = batch.contacts
         loaded = f["cf"][:, :, 2] > 0.0
         used = np.flatnonzero(loaded.any(axis=0))  # points that ever carry load
         cpu = np.empty((n, len(used), 3))
-        sphere_bottoms(wd, cps.body[used].astype(np.int64), np.ascontiguousarray(cps.local[used]),
-                       np.ascontiguousarray(cps.radius[used]), cpu)
+        sphere_bottoms(
+            wd,
+            cps.body[used].astype(np.int64),
+            np.ascontiguousarray(cps.local[used]),
+            np.ascontiguousarray(cps.radius[used]),
+            cpu,
+        )
         cp = np.zeros((n, cps.count, 3))
         cp[:, used] = cpu
         f["cp"] = cp
@@ -383,12 +448,15 @@ class EpisodeRecorder:
         rec.log("world/cog", rr.Points3D.from_fields(colors=[COLORS["cog"]], radii=[0.02]), static=True)
         # the trail: the last `trail` seconds, a point every ≥ 20 ms, updated every ≥ 0.1 s
         dt = float(np.median(np.diff(f["t"]))) if n > 1 else 1.0
-        every = max(1, int(round(0.02 / dt)))
-        span = max(1, int(round(self.trail / dt)))
-        rows = np.arange(0, n, max(every, int(round(0.1 / dt))))
+        every = max(1, round(0.02 / dt))
+        span = max(1, round(self.trail / dt))
+        rows = np.arange(0, n, max(every, round(0.1 / dt)))
         trail = [com[max(0, k - span) : k + 1 : every] for k in rows]
-        rec.send_columns("world/cog_trail", indexes=[rr.TimeColumn("sim_time", duration=f["t"][rows])],
-                         columns=rr.LineStrips3D.columns(strips=trail))
+        rec.send_columns(
+            "world/cog_trail",
+            indexes=[rr.TimeColumn("sim_time", duration=f["t"][rows])],
+            columns=rr.LineStrips3D.columns(strips=trail),
+        )
         rec.log("world/cog_trail", rr.LineStrips3D.from_fields(colors=[COLORS["cog"]], radii=[0.004]), static=True)
         zt = rr.TimeColumn("sim_time", duration=f["t"][contact])
         rec.send_columns("world/zmp", indexes=[zt], columns=rr.Points3D.columns(positions=zmp[contact]))
@@ -397,16 +465,20 @@ class EpisodeRecorder:
         lengths = np.zeros(n, np.int64)
         hull_rings(np.ascontiguousarray(cpu[:, :, :2]), np.ascontiguousarray(loaded[:, used]), rings, lengths)
         rings = rings[:, : max(1, lengths.max())]
-        rings3 = np.concatenate([rings, np.full(rings.shape[:2] + (1,), h + 3e-3)], axis=2)
+        rings3 = np.concatenate([rings, np.full((*rings.shape[:2], 1), h + 3e-3)], axis=2)
         # a row where the polygon changed (by 1 mm or its vertices), as the viewer shows the latest
         live = np.arange(rings.shape[1])[None, :] < lengths[:, None]
         moved = (np.abs(np.diff(rings, axis=0)).max(axis=2) * live[1:]).max(axis=1) > 1e-3
         keep = np.concatenate([[0], 1 + np.flatnonzero(moved | (np.diff(lengths) != 0))])
         polys = [rings3[k, : lengths[k]] for k in keep]
-        rec.send_columns("world/support_polygon", indexes=[rr.TimeColumn("sim_time", duration=f["t"][keep])],
-                         columns=rr.LineStrips3D.columns(strips=polys))
-        rec.log("world/support_polygon", rr.LineStrips3D.from_fields(colors=[COLORS["polygon"]], radii=[0.004]),
-                static=True)
+        rec.send_columns(
+            "world/support_polygon",
+            indexes=[rr.TimeColumn("sim_time", duration=f["t"][keep])],
+            columns=rr.LineStrips3D.columns(strips=polys),
+        )
+        rec.log(
+            "world/support_polygon", rr.LineStrips3D.from_fields(colors=[COLORS["polygon"]], radii=[0.004]), static=True
+        )
         feet = batch.contacts.frames
         foot_of = batch.contacts.foot
         for j, name in enumerate(feet):
@@ -417,16 +489,27 @@ class EpisodeRecorder:
             cop[tot <= 0] = np.nan
             ok = tot > 0
             ft = rr.TimeColumn("sim_time", duration=f["t"][ok])
-            rec.send_columns(f"world/forces/{name}", indexes=[ft],
-                             columns=rr.Arrows3D.columns(origins=cop[ok], vectors=self.force_scale * f["foot_force"][ok, j]))
-            rec.log(f"world/forces/{name}", rr.Arrows3D.from_fields(colors=[COLORS["force"]], radii=[0.008]), static=True)
-        series("plots/force", [(f"{name} f_z", f["foot_force"][:, j, 2], PALETTE[j % len(PALETTE)])
-                               for j, name in enumerate(feet)])
+            rec.send_columns(
+                f"world/forces/{name}",
+                indexes=[ft],
+                columns=rr.Arrows3D.columns(origins=cop[ok], vectors=self.force_scale * f["foot_force"][ok, j]),
+            )
+            rec.log(
+                f"world/forces/{name}", rr.Arrows3D.from_fields(colors=[COLORS["force"]], radii=[0.008]), static=True
+            )
+        series(
+            "plots/force",
+            [(f"{name} f_z", f["foot_force"][:, j, 2], PALETTE[j % len(PALETTE)]) for j, name in enumerate(feet)],
+        )
         if self.contact_points:
             nc = f["cp"].shape[1]
-            rec.send_columns("world/forces/points", indexes=[times],
-                             columns=rr.Arrows3D.columns(origins=f["cp"].reshape(-1, 3),
-                                                         vectors=self.force_scale * f["cf"].reshape(-1, 3)).partition([nc] * n))
+            rec.send_columns(
+                "world/forces/points",
+                indexes=[times],
+                columns=rr.Arrows3D.columns(
+                    origins=f["cp"].reshape(-1, 3), vectors=self.force_scale * f["cf"].reshape(-1, 3)
+                ).partition([nc] * n),
+            )
 
         # time series against the reference (paper Fig. 9)
         zx = np.where(contact, zmp[:, 0], np.nan)
@@ -438,15 +521,24 @@ class EpisodeRecorder:
             zr = np.column_stack([ref.zmp[idx], np.full(n, h)])
             rec.send_columns("world/zmp_ref", indexes=[times], columns=rr.Points3D.columns(positions=zr))
             rec.log("world/zmp_ref", rr.Points3D.from_fields(colors=[COLORS["zmp_ref"]], radii=[0.012]), static=True)
-            zmp_cols += [("ZMP x reference", ref.zmp[idx, 0], COLORS["zmp_ref"]),
-                         ("ZMP y reference", ref.zmp[idx, 1], (110, 110, 110))]
-            cog_cols += [("COG x reference", ref.com[idx, 0], (20, 40, 120)),
-                         ("COG y reference", ref.com[idx, 1], (70, 90, 160))]
+            zmp_cols += [
+                ("ZMP x reference", ref.zmp[idx, 0], COLORS["zmp_ref"]),
+                ("ZMP y reference", ref.zmp[idx, 1], (110, 110, 110)),
+            ]
+            cog_cols += [
+                ("COG x reference", ref.com[idx, 0], (20, 40, 120)),
+                ("COG y reference", ref.com[idx, 1], (70, 90, 160)),
+            ]
         series("plots/zmp", zmp_cols)
         series("plots/cog", cog_cols)
         if self._rewards:
-            series("plots/reward", [(k, np.array(col + [np.nan] * (n - len(col))), PALETTE[j % len(PALETTE)])
-                                    for j, (k, col) in enumerate(self._rewards.items())])
+            series(
+                "plots/reward",
+                [
+                    (k, np.array(col + [np.nan] * (n - len(col))), PALETTE[j % len(PALETTE)])
+                    for j, (k, col) in enumerate(self._rewards.items())
+                ],
+            )
         rec.flush()
         if self.sink == "file":
             rec.disconnect()
@@ -454,59 +546,92 @@ class EpisodeRecorder:
         return self.path if self.sink == "file" else self.url
 
 
-def record_controller(controller, recorder: EpisodeRecorder, duration: float | None = None,
-                      progress=None) -> dict:
+def record_controller(controller, recorder: EpisodeRecorder, duration: float | None = None, progress=None) -> dict:
     """Run a :class:`agents.scripted.ScriptedZMPController` and record every control period."""
     recorder.reference = controller.ref if recorder.reference is None else recorder.reference
     recorder.reserve(round((controller.ref.duration if duration is None else duration) / controller.ref.dt) + 2)
     return controller.run(duration, on_step=lambda sim: recorder.record(sim), progress=progress)
 
 
-class RerunRecorderWrapper(gym.Wrapper):
-    """Records each ``Rh1Walk-v0`` episode (one ``.rrd`` per episode) with its reward terms.
+class EnvRecording:
+    """One ``.rrd`` per episode of a ``Rh1Walk-v0`` env: what the wrapper and ``render_mode="rerun"`` share."""
 
-    ``path`` may contain ``{episode}`` (default ``runs/rerun/episode_{episode:03d}.rrd``); with
-    ``sink="spawn"`` or ``"serve"`` each episode goes to the viewer instead. The episode in
-    progress is written at the next reset and at ``close``.
-    """
-
-    def __init__(self, env, path: str | Path = "runs/rerun/episode_{episode:03d}.rrd", *, sink: str = "file",
-                 **recorder_kwargs: Any) -> None:
-        super().__init__(env)
-        if not hasattr(env.unwrapped, "core"):
-            raise TypeError("RerunRecorderWrapper records Rh1Walk-v0 environments")
+    def __init__(
+        self,
+        path: str | Path | None = "runs/rerun/episode_{episode:03d}.rrd",
+        sink: str = "file",
+        **recorder_kwargs: Any,
+    ) -> None:
         if sink not in SINKS:
             raise ValueError(f"sink must be one of {SINKS}, got {sink!r}")
-        self.path = str(path)
+        if sink == "file" and path is None:
+            raise ValueError("sink='file' needs a path")
+        self.path = None if path is None else str(path)
         self.sink = sink
         self.kwargs = recorder_kwargs
         self.episode = -1
         self.recorder: EpisodeRecorder | None = None
         self.written: list = []
 
-    def _flush(self) -> None:
+    def flush(self) -> None:
+        """Write the episode in progress (if it has frames)."""
         if self.recorder is not None and len(self.recorder):
             self.written.append(self.recorder.close())
         self.recorder = None
 
-    def reset(self, **kwargs):
-        self._flush()
-        obs, info = self.env.reset(**kwargs)
+    def start(self, env) -> None:
+        """After a reset: a new episode, its first frame."""
+        self.flush()
         self.episode += 1
+        u = env.unwrapped
         path = self.path.format(episode=self.episode) if self.sink == "file" else None
-        core = self.env.unwrapped.core
-        self.recorder = EpisodeRecorder(path, sink=self.sink, reference=self.env.unwrapped.reference,
-                                        recording_name=f"episode {self.episode}", **self.kwargs)
-        self.recorder.record(core.sim, 0)
+        self.recorder = EpisodeRecorder(
+            path, sink=self.sink, reference=u.reference, recording_name=f"episode {self.episode}", **self.kwargs
+        )
+        self.recorder.reserve(u.spec.max_episode_steps + 1 if u.spec and u.spec.max_episode_steps else 2048)
+        self.recorder.record(u.core.sim, 0)
+
+    def step(self, env, reward: float, info: dict) -> None:
+        rewards = {k[len("reward_") :]: v for k, v in info.items() if k.startswith("reward_")}
+        rewards["total"] = reward
+        self.recorder.record(env.unwrapped.core.sim, 0, rewards)
+
+
+class RerunRecorderWrapper(gym.Wrapper):
+    """Records each ``Rh1Walk-v0`` episode to Rerun (one ``.rrd`` per episode), reward terms included.
+
+    ``path`` may contain ``{episode}`` (default ``runs/rerun/episode_{episode:03d}.rrd``); with
+    ``sink="spawn"`` or ``"serve"`` each episode goes to the viewer instead. The episode in
+    progress is written at the next reset and at ``close``; ``written`` lists what was written.
+    """
+
+    def __init__(
+        self,
+        env,
+        path: str | Path | None = "runs/rerun/episode_{episode:03d}.rrd",
+        *,
+        sink: str = "file",
+        **recorder_kwargs: Any,
+    ) -> None:
+        super().__init__(env)
+        if not hasattr(env.unwrapped, "core"):
+            raise TypeError("RerunRecorderWrapper records Rh1Walk-v0 environments")
+        self.recording = EnvRecording(path, sink, **recorder_kwargs)
+
+    @property
+    def written(self) -> list:
+        return self.recording.written
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self.recording.start(self.env)
         return obs, info
 
     def step(self, action):
         obs, reward, terminated, truncated, info = self.env.step(action)
-        rewards = {k[len("reward_"):]: v for k, v in info.items() if k.startswith("reward_")}
-        rewards["total"] = reward
-        self.recorder.record(self.env.unwrapped.core.sim, 0, rewards)
+        self.recording.step(self.env, reward, info)
         return obs, reward, terminated, truncated, info
 
     def close(self) -> None:
-        self._flush()
+        self.recording.flush()
         super().close()

@@ -86,6 +86,9 @@ shape of ``configs/env.yaml`` (the default), every field of which can also be gi
 ``kd_leg``, ``kp_upper``, ``kd_upper``, ``reset_noise_scale``, ``gait_ranges``, ``gait_grid``,
 ``gait_cache_size``, ``gait_cache_dir``, ``reward_weights``, ``reward_scales``, ``min_pelvis_height``, ``max_tilt``,
 ``terminate_on_non_foot_contact``, ``sim_config``). A wrong field raises ``EnvConfigError`` naming it.
+``render_mode="rerun"`` logs every step to Rerun (``rh1_env.recorder``: robot, COG, ZMP, support
+polygon, footprints, reaction forces, reward terms), one ``.rrd`` per episode at ``rerun_path``
+(default ``runs/rerun/episode_{episode:03d}.rrd``); ``RerunRecorderWrapper`` does the same as a wrapper.
 
 ## Version history
 
@@ -117,12 +120,18 @@ def check_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
 class Rh1WalkEnv(gym.Env):
     """Rh1Walk-v0 (see the module docstring for the tables)."""
 
-    metadata: ClassVar[dict] = {"render_modes": [], "render_fps": 50}
+    metadata: ClassVar[dict] = {"render_modes": ["rerun"], "render_fps": 50}
 
-    def __init__(self, config: str | Path | dict | None = None, render_mode: str | None = None, **kwargs: Any) -> None:
+    def __init__(self, config: str | Path | dict | None = None, render_mode: str | None = None,
+                 rerun_path: str | Path = "runs/rerun/episode_{episode:03d}.rrd", **kwargs: Any) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.render_mode = render_mode
+        self._recording = None
+        if render_mode == "rerun":
+            from .recorder import EnvRecording
+
+            self._recording = EnvRecording(rerun_path)
         self.config = EnvConfig.from_yaml_and_kwargs(config, **kwargs)
         self.core = WalkCore(1, self.config, parallel=False)
         nj = self.core.nj
@@ -145,6 +154,8 @@ class Rh1WalkEnv(gym.Env):
         gait = None if options is None else options.get("gait")
         self.core.reset_robot(0, self.np_random, gait)
         obs = self.core.evaluate()[0]
+        if self._recording is not None:
+            self._recording.start(self)
         return obs[0].astype(np.float32), self._info_reset()
 
     def _info_reset(self) -> dict:
@@ -156,4 +167,16 @@ class Rh1WalkEnv(gym.Env):
         diverged = self.core.apply(a[None])
         obs, reward, terminated, truncated, info = self.core.evaluate(diverged)
         info = {k: (v[0] if np.ndim(v) >= 1 else v) for k, v in info.items()}
+        if self._recording is not None:
+            self._recording.step(self, float(reward[0]), info)
         return obs[0].astype(np.float32), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+
+    def render(self) -> None:
+        """With ``render_mode="rerun"`` every step is already logged (one ``.rrd`` per episode, written at
+        the next reset and at ``close``: ``rerun_path``, ``{episode}`` the episode index); returns None."""
+        return None
+
+    def close(self) -> None:
+        if self._recording is not None:
+            self._recording.flush()
+        super().close()

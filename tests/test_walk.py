@@ -120,7 +120,7 @@ def test_scripted_controller_turns_90_degrees_in_9_steps(rh1: dyn.Model) -> None
 
 
 def test_the_walk_script_prints_its_numbers_and_writes_the_figures(tmp_path, capsys) -> None:
-    """The README's run command (``python -m agents.walk``), on a short walk."""
+    """``python -m agents.walk`` (the numbers and the docs' figures), on a short walk."""
     from agents.walk import main
 
     assert main(["--steps", "3", "--no-turn", "--out", str(tmp_path)]) == 0

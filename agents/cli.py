@@ -1,0 +1,225 @@
+"""The ``rh1`` command: the scripted ZMP walk as a Rerun recording, and replays of policies.
+
+    rh1 demo                       # the scripted walk, headless: runs/demo/episode.rrd + the two figures
+    rh1 demo --sink spawn          # the same, straight into a Rerun viewer
+    rh1 view --policy scripted     # Rh1Walk-v0 episodes of a policy, recorded to runs/view/
+    rh1 view --policy runs/ppo/best_model.zip --episodes 3 --seed 7
+
+``rh1 <command> --help`` lists every option.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+SINK_HELP = "file: write .rrd files (default); spawn: open a local Rerun viewer; serve: gRPC server + web viewer"
+
+
+class Progress:
+    """A one-line progress bar on stderr (redrawn at most 10 times a second)."""
+
+    def __init__(self, label: str, stream=sys.stderr, width: int = 30) -> None:
+        self.label, self.stream, self.width = label, stream, width
+        self.t0 = time.perf_counter()
+        self.last = 0.0
+
+    def __call__(self, done: int, total: int) -> None:
+        now = time.perf_counter()
+        if done < total and now - self.last < 0.1:
+            return
+        self.last = now
+        frac = done / max(total, 1)
+        bar = "#" * int(frac * self.width)
+        end = "\n" if done >= total else ""
+        self.stream.write(f"\r{self.label} [{bar:<{self.width}}] {100 * frac:5.1f} %  {now - self.t0:5.1f} s{end}")
+        self.stream.flush()
+
+
+def _demo(args: argparse.Namespace) -> int:
+    import dynamics as dyn
+    from agents.scripted import ScriptedZMPController, evaluate_walk
+    from agents.walk import plot_reaction_forces, plot_zmp_cog
+    from rh1_env.gait import GaitParams
+    from rh1_env.gait.reference import generate_reference
+    from rh1_env.recorder import EpisodeRecorder, record_controller
+
+    params = GaitParams.from_yaml(args.gait).replace(n_steps=args.steps)
+    if args.turn_deg:
+        params = params.replace(turn_per_step=float(np.radians(args.turn_deg) / args.steps))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    print(f"generating the reference gait ({args.steps} steps, ZMP preview control + whole-body IK) …", flush=True)
+    t0 = time.perf_counter()
+    ref = generate_reference(params)
+    sim = dyn.Simulator()
+    ctl = ScriptedZMPController(sim, ref)
+    ctl.reset_simulator()
+    t1 = time.perf_counter()
+    rrd = out / "episode.rrd"
+    rec = EpisodeRecorder(
+        rrd, sink=args.sink, reference=ref, recording_name="scripted ZMP walk", contact_points=args.contact_points
+    )
+    log = record_controller(ctl, rec, progress=Progress("simulating"))
+    t2 = time.perf_counter()
+    where = rec.close()
+    met = evaluate_walk(ref, log)
+    plot_zmp_cog(ref, log, out / "zmp_cog.png")
+    plot_reaction_forces(log, sim.model.total_mass, out / "reaction_forces.png")
+    print(f"scripted ZMP walk, {args.steps} steps: {met.summary()}")
+    print(f"  {log['t'][-1]:.1f} s simulated in {t2 - t1:.2f} s (gait generated in {t1 - t0:.2f} s)")
+    print(f"  figures: {out / 'zmp_cog.png'}, {out / 'reaction_forces.png'}")
+    if args.sink == "file":
+        print(f"  recording: {where}\n  open it with:  rerun {where}")
+    elif args.sink == "serve":
+        print(f"  serving at {where} (web viewer started); Ctrl-C to stop")
+        _wait()
+    return 1 if met.fell else 0
+
+
+def _wait() -> None:  # pragma: no cover - interactive
+    try:
+        while True:
+            time.sleep(1.0)
+    except KeyboardInterrupt:
+        pass
+
+
+class _SB3Policy:
+    """A stable-baselines3 checkpoint (``.zip``) as obs → action, with its ``VecNormalize`` statistics
+    (``vecnormalize.pkl`` beside it, if there) applied to the observations."""
+
+    def __init__(self, path: Path, env) -> None:
+        import pickle
+
+        from stable_baselines3 import PPO
+
+        self.model = PPO.load(path, device="cpu")
+        want, have = self.model.observation_space.shape, env.observation_space.shape
+        if want != have:
+            raise ValueError(f"{path}: the policy expects observations of shape {want}, the env gives {have}")
+        stats = path.with_name("vecnormalize.pkl")
+        self.norm = None
+        if stats.exists():
+            with open(stats, "rb") as fh:
+                vn = pickle.load(fh)
+            self.norm = (vn.obs_rms.mean, np.sqrt(vn.obs_rms.var + vn.epsilon), vn.clip_obs)
+
+    def __call__(self, obs):
+        if self.norm is not None:
+            mean, std, clip = self.norm
+            obs = np.clip((obs - mean) / std, -clip, clip)
+        action, _ = self.model.predict(obs, deterministic=True)
+        return action
+
+    def reset(self) -> None:
+        pass
+
+
+def make_policy(name: str, env, seed: int = 0):
+    """``zero``, ``scripted``, ``random`` or the path of an SB3 checkpoint → a callable obs → action."""
+    from agents.scripted import ScriptedPolicy
+
+    if name == "zero":
+        return lambda obs: np.zeros(env.action_space.shape, dtype=np.float32)
+    if name == "scripted":
+        return ScriptedPolicy(env)
+    if name == "random":
+        rng = np.random.default_rng(seed)
+        return lambda obs: rng.uniform(-1.0, 1.0, env.action_space.shape)
+    path = Path(name)
+    if not path.exists():
+        raise SystemExit(f"--policy: {name!r} is neither zero, scripted, random nor an existing checkpoint file")
+    return _SB3Policy(path, env)
+
+
+def _view(args: argparse.Namespace) -> int:
+    import gymnasium as gym
+
+    import rh1_env  # noqa: F401  (registers Rh1Walk-v0)
+    from rh1_env.recorder import RerunRecorderWrapper
+
+    env = gym.make("Rh1Walk-v0", config=args.config)
+    path = None if args.sink != "file" else Path(args.out) / "episode_{episode:03d}.rrd"
+    env = RerunRecorderWrapper(env, path, sink=args.sink)
+    policy = make_policy(args.policy, env, args.seed)
+    falls = 0
+    for e in range(args.episodes):
+        obs, info = env.reset(seed=args.seed + e)
+        if hasattr(policy, "reset"):
+            policy.reset()
+        bar = Progress(f"episode {e}")
+        ret, n, limit = 0.0, 0, env.spec.max_episode_steps or 1500
+        while True:
+            obs, r, term, trunc, info = env.step(policy(obs))
+            ret += r
+            n += 1
+            bar(n, limit)
+            if term or trunc:
+                bar(limit, limit)
+                break
+        falls += int(term)
+        print(
+            f"episode {e} (seed {args.seed + e}): return {ret:.1f}, {n} steps, {'fell' if term else 'no fall'}, "
+            f"distance {info['x_position']:.2f} m along x"
+        )
+    env.close()
+    for w in env.written:
+        print(f"  recording: {w}" + (f"   (open it with: rerun {w})" if args.sink == "file" else ""))
+    if args.sink == "serve":
+        _wait()
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="rh1",
+        description="Rh-1 humanoid walking: the scripted ZMP walk and policy replays, recorded for Rerun.",
+        epilog="Open a recording with `rerun FILE.rrd` (pip install rerun-sdk gives the viewer).",
+    )
+    sub = ap.add_subparsers(dest="command", required=True)
+    d = sub.add_parser(
+        "demo",
+        help="the scripted ZMP walk: a Rerun recording, the two figures and its numbers",
+        description="Generate a ZMP preview-control gait, walk it with the scripted controller on the "
+        "simulated Rh-1 and record it (headless by default).",
+    )
+    d.add_argument("--steps", type=int, default=20, help="number of steps (default 20)")
+    d.add_argument("--turn-deg", type=float, default=0.0, help="total turn over the walk, degrees (default 0)")
+    d.add_argument("--gait", type=Path, default=None, help="gait YAML (default configs/gait.yaml)")
+    d.add_argument("--out", type=Path, default=Path("runs/demo"), help="output folder (default runs/demo)")
+    d.add_argument("--sink", choices=("file", "spawn", "serve"), default="file", help=SINK_HELP)
+    d.add_argument("--contact-points", action="store_true", help="also log the force at every contact point")
+    d.set_defaults(run=_demo)
+    v = sub.add_parser(
+        "view",
+        help="replay a policy on Rh1Walk-v0 to Rerun",
+        description="Run seeded Rh1Walk-v0 episodes of a policy and record each to Rerun.",
+    )
+    v.add_argument(
+        "--policy",
+        default="scripted",
+        help="zero (reference + PD), scripted (the ZMP stabiliser), random, or an SB3 .zip checkpoint",
+    )
+    v.add_argument("--episodes", type=int, default=1, help="number of episodes (default 1)")
+    v.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
+    v.add_argument("--config", type=Path, default=None, help="env YAML (default configs/env.yaml)")
+    v.add_argument("--out", type=Path, default=Path("runs/view"), help="output folder (default runs/view)")
+    v.add_argument("--sink", choices=("file", "spawn", "serve"), default="file", help=SINK_HELP)
+    v.set_defaults(run=_view)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if getattr(args, "steps", 1) < 1 or getattr(args, "episodes", 1) < 1:
+        raise SystemExit("--steps and --episodes must be ≥ 1")
+    return args.run(args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
