@@ -36,6 +36,10 @@ reward_scales:                 # σ of the tracking terms
   com: 0.05                    # m
   joints: 0.5                  # rad (norm over the 21 joints)
   feet: 0.05                   # m
+disturbances:                  # horizontal pushes on the pelvis (evaluation, robust training)
+  push_impulse: [0.0, 0.0]     # N·s, drawn per push; [0, 0]: no pushes
+  push_interval: [2.0, 4.0]    # s between pushes (the first comes one draw after the reset)
+  push_duration: 0.1           # s over which the push force acts
 termination:
   min_pelvis_height: 0.45      # m
   max_tilt: 0.8                # rad between the pelvis z axis and the vertical

@@ -109,6 +109,9 @@ class EnvConfig:
     min_pelvis_height: float = 0.45
     max_tilt: float = 0.8
     terminate_on_non_foot_contact: bool = True
+    push_impulse: tuple = (0.0, 0.0)  # N·s, horizontal pushes on the pelvis; (0, 0): none
+    push_interval: tuple = (2.0, 4.0)  # s between pushes (the first after one draw too)
+    push_duration: float = 0.1  # s over which a push's force acts
     sim_config: Any = None  # a path or dict for dynamics.SimConfig (None: configs/sim.yaml)
 
     @classmethod
@@ -134,6 +137,11 @@ class EnvConfig:
                 flat["gait_ranges"] = val
             elif key == "reward":
                 flat["reward_weights"] = val
+            elif key == "disturbances":
+                if not isinstance(val, dict):
+                    raise EnvConfigError("disturbances must be a mapping")
+                for k2, v2 in val.items():
+                    flat[k2 if k2.startswith("push_") else f"push_{k2}"] = v2
             elif key == "termination":
                 if not isinstance(val, dict):
                     raise EnvConfigError("termination must be a mapping")
@@ -186,6 +194,11 @@ class EnvConfig:
                 raise EnvConfigError(f"gait.grid.{key}: unknown field")
             grid[key] = _num(val, f"gait.grid.{key}", 0.0)
         out["gait_grid"] = {**EnvConfig().gait_grid, **grid}
+        out["push_impulse"] = _range(c.push_impulse, "disturbances.push_impulse")
+        out["push_interval"] = _range(c.push_interval, "disturbances.push_interval")
+        if out["push_impulse"][0] < 0 or out["push_interval"][0] <= 0:
+            raise EnvConfigError("disturbances: push_impulse must be ≥ 0 and push_interval > 0")
+        out["push_duration"] = _num(c.push_duration, "disturbances.push_duration", 0.0, 10.0, strict=True)
         out["gait_cache_size"] = int(_num(c.gait_cache_size, "gait.cache_size", 1.0))
         if not (c.gait_cache_dir is None or c.gait_cache_dir is False or isinstance(c.gait_cache_dir, (str, Path))):
             raise EnvConfigError(f"gait.cache_dir must be a path, null or false, got {c.gait_cache_dir!r}")
@@ -449,6 +462,9 @@ class WalkCore:
         self._terminated = np.zeros(N, dtype=bool)
         self._fallen = np.zeros(N, dtype=bool)
         self._tilt = np.zeros(N)
+        self._push_rng: list[np.random.Generator | None] = [None] * N
+        self._next_push = np.full(N, np.inf)
+        self.pushes = np.zeros(N, dtype=np.int64)  # pushes so far in each robot's episode
 
     def _alloc(self, T: int) -> None:
         """(Re)size the padded reference buffers to T samples, keeping what they hold."""
@@ -522,6 +538,25 @@ class WalkCore:
         self.sim.reset_robot_on_floor(i, q, v)
         self.t0[i] = self.sim.time[i]
         self.prev_com[i] = self.sim.com()[i]
+        # pushes: their own stream, drawn from the reset's generator (same seed, same pushes)
+        self._push_rng[i] = np.random.default_rng(rng.integers(2**63))
+        lo, hi = self.config.push_interval
+        self._next_push[i] = self._push_rng[i].uniform(lo, hi) if self.config.push_impulse[1] > 0 else np.inf
+        self.pushes[i] = 0
+
+    def _push_due(self) -> None:
+        """Start the pushes that are due: a horizontal force J / duration on the pelvis COG in a
+        uniformly drawn direction, J drawn from ``push_impulse``; the next one ``push_interval`` later."""
+        cfg = self.config
+        due = np.flatnonzero(self.elapsed() >= self._next_push - 1e-9)
+        for i in due:
+            g = self._push_rng[i]
+            J = g.uniform(*cfg.push_impulse)
+            a = g.uniform(0.0, 2.0 * np.pi)
+            f = J / cfg.push_duration * np.array([np.cos(a), np.sin(a), 0.0])
+            self.sim.push(0, f, duration=cfg.push_duration, robots=[int(i)])
+            self._next_push[i] += g.uniform(*cfg.push_interval)
+            self.pushes[i] += 1
 
     # -- stepping ---------------------------------------------------------------------------
     def apply(self, actions: Array) -> NDArray:
@@ -531,6 +566,8 @@ class WalkCore:
         reference sample, 5 ms) drive the substeps.
         """
         cfg = self.config
+        if cfg.push_impulse[1] > 0:
+            self._push_due()
         a = np.clip(actions, -1.0, 1.0)
         k = self._k()[None, :] + self._chunk_k[:, None]  # (chunks, N)
         k = np.minimum(k, self._T[None, :] - 1)
@@ -603,6 +640,7 @@ class WalkCore:
                 "time": self.elapsed(),
                 "x_position": q[:, 0].copy(),
                 "y_position": q[:, 1].copy(),
+                "pushes": self.pushes.copy(),
             }
         )
         return obs.copy(), self._reward.copy(), self._terminated.copy(), truncated, info

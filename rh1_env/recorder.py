@@ -9,23 +9,23 @@ uses it. ``rh1 demo`` and ``rh1 view`` (:mod:`agents.cli`) are the command-line 
 
 Entities (timeline ``sim_time``, a duration; static ones logged once):
 
-=================================  ===========================================================
-``world/floor``                    the floor plate (static)
-``world/footprints``               planned footprints (static, with a reference)
-``world/reference/zmp_path``       the reference ZMP path (static, with a reference)
-``world/robot/<body>``             each body's pose (Transform3D), its shapes from the URDF's
-                                   visual elements under it (static boxes, cylinders, spheres)
-``world/cog``, ``world/cog_trail`` the COG and its last ``trail`` seconds
-``world/zmp``, ``world/zmp_ref``   measured ZMP (centre of pressure; frames with floor contact)
-                                   and the reference ZMP
-``world/support_polygon``          convex hull of the contact points that carry load
-``world/forces/<foot frame>``      each foot's total floor force at its centre of pressure
-``world/forces/points``            per contact point (``contact_points=True``)
-``plots/zmp/{x,y}[_ref]``          ZMP against the reference (paper Fig. 9)
-``plots/cog/{x,y}[_ref]``          COG against the reference
-``plots/force/<foot frame>``       vertical reaction force per foot (paper Fig. 10)
-``plots/reward/<term>``            reward terms (env episodes)
-=================================  ===========================================================
+=======================================  ======================================================
+``world/floor``                          the floor plate (static)
+``world/footprints``                     planned footprints (static, with a reference)
+``world/reference/zmp_path``             the reference ZMP path (static, with a reference)
+``world/robot/{boxes,cylinders,spheres}`` the URDF's visual shapes, posed in the world every frame
+                                         (sizes and colours static); ``world/robot/pelvis`` the base
+``world/cog``, ``world/cog_trail``       the COG, and its last ``trail`` seconds (every 0.1 s)
+``world/zmp``, ``world/zmp_ref``         measured ZMP (centre of pressure; frames with floor contact)
+                                         and the reference ZMP
+``world/support_polygon``                convex hull of the loaded contact points (when it changes)
+``world/forces/<foot frame>``            each foot's floor force at its centre of pressure (1 mm/N)
+``world/forces/points``                  every contact point's force (``contact_points=True``)
+``plots/zmp``                            ZMP x, y and their references (paper Fig. 9)
+``plots/cog``                            COG x, y and their references
+``plots/force``                          vertical reaction force per foot (paper Fig. 10)
+``plots/reward``                         reward terms and their total (env episodes)
+=======================================  ======================================================
 
 Sinks: ``sink="file"`` (default; ``path``), ``"spawn"`` (a local viewer) or ``"serve"``
 (a gRPC server and the web viewer). Written against rerun-sdk 0.41.

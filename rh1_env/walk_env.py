@@ -85,7 +85,10 @@ shape of ``configs/env.yaml`` (the default), every field of which can also be gi
 (``action_mode``, ``control_frequency``, ``residual_scale``, ``feedforward``, ``kp_leg``,
 ``kd_leg``, ``kp_upper``, ``kd_upper``, ``reset_noise_scale``, ``gait_ranges``, ``gait_grid``,
 ``gait_cache_size``, ``gait_cache_dir``, ``reward_weights``, ``reward_scales``, ``min_pelvis_height``, ``max_tilt``,
-``terminate_on_non_foot_contact``, ``sim_config``). A wrong field raises ``EnvConfigError`` naming it.
+``terminate_on_non_foot_contact``, ``push_impulse``, ``push_interval``, ``push_duration``, ``sim_config``).
+A wrong field raises ``EnvConfigError`` naming it. With ``push_impulse`` above zero the pelvis is
+pushed horizontally in a random direction every ``push_interval`` seconds (``info["pushes"]``
+counts them), drawn from the reset's seed.
 ``render_mode="rerun"`` logs every step to Rerun (``rh1_env.recorder``: robot, COG, ZMP, support
 polygon, footprints, reaction forces, reward terms), one ``.rrd`` per episode at ``rerun_path``
 (default ``runs/rerun/episode_{episode:03d}.rrd``); ``RerunRecorderWrapper`` does the same as a wrapper.

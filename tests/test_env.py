@@ -207,3 +207,30 @@ def test_scripted_policy_on_observations_tracks_the_zmp_better_than_the_zero_act
     assert totals["scripted"][0] > totals["zero"][0]
     with pytest.raises(ValueError, match="action_mode='residual'"):
         ScriptedPolicy(gym.make("Rh1Walk-v0", action_mode="torque"))
+
+
+def test_pushes_are_seeded_and_validated() -> None:
+    def run(seed):
+        env = gym.make("Rh1Walk-v0", push_impulse=(6.0, 9.0), push_interval=(0.5, 0.8))
+        obs, _ = env.reset(seed=seed)
+        out = []
+        for _ in range(60):
+            obs, _, term, trunc, info = env.step(np.zeros(env.action_space.shape))
+            out.append(obs)
+            if term or trunc:
+                break
+        return np.array(out), info["pushes"]
+
+    a, na = run(5)
+    b, nb = run(5)
+    np.testing.assert_array_equal(a, b)
+    assert na == nb >= 1
+    quiet = gym.make("Rh1Walk-v0")
+    obs, _ = quiet.reset(seed=5)
+    for _ in range(len(a)):
+        obs, _, _, _, info = quiet.step(np.zeros(quiet.action_space.shape))
+    assert info["pushes"] == 0 and not np.allclose(obs, a[-1])
+    with pytest.raises(EnvConfigError, match="push_impulse"):
+        gym.make("Rh1Walk-v0", push_impulse=(5.0, 1.0))
+    with pytest.raises(EnvConfigError, match="push_duration"):
+        gym.make("Rh1Walk-v0", push_duration=0.0)
