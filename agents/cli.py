@@ -4,6 +4,8 @@
     rh1 demo --sink spawn          # the same, straight into a Rerun viewer
     rh1 view --policy scripted     # Rh1Walk-v0 episodes of a policy, recorded to runs/view/
     rh1 view --policy runs/ppo/best_model.zip --episodes 3 --seed 7
+    rh1 train --config configs/ppo/residual.yaml   # PPO baseline into runs/residual/
+    rh1 eval --ppo agents/pretrained/residual_ppo.zip --episodes 20
 
 ``rh1 <command> --help`` lists every option.
 """
@@ -91,33 +93,47 @@ def _wait() -> None:  # pragma: no cover - interactive
 
 class _SB3Policy:
     """A stable-baselines3 checkpoint (``.zip``) as obs → action, with its ``VecNormalize`` statistics
-    (``vecnormalize.pkl`` beside it, if there) applied to the observations."""
+    (``<stem>_vecnormalize.pkl`` or ``vecnormalize.pkl`` beside it) applied to the observations and,
+    if its run config says ``base: scripted``, the scripted controller's action added."""
 
     def __init__(self, path: Path, env) -> None:
         import pickle
 
         from stable_baselines3 import PPO
 
+        from agents.scripted import ScriptedPolicy
+        from agents.train_ppo import run_config_for
+
         self.model = PPO.load(path, device="cpu")
         want, have = self.model.observation_space.shape, env.observation_space.shape
         if want != have:
             raise ValueError(f"{path}: the policy expects observations of shape {want}, the env gives {have}")
-        stats = path.with_name("vecnormalize.pkl")
+        from agents.train_ppo import vecnormalize_path
+
+        stats = vecnormalize_path(path)
+        if not stats.exists():
+            stats = path.with_name("vecnormalize.pkl")
         self.norm = None
         if stats.exists():
             with open(stats, "rb") as fh:
                 vn = pickle.load(fh)
             self.norm = (vn.obs_rms.mean, np.sqrt(vn.obs_rms.var + vn.epsilon), vn.clip_obs)
+        cfg = run_config_for(path)
+        self.base = ScriptedPolicy(env) if cfg is not None and cfg["base"] == "scripted" else None
 
     def __call__(self, obs):
+        raw = obs
         if self.norm is not None:
             mean, std, clip = self.norm
             obs = np.clip((obs - mean) / std, -clip, clip)
-        action, _ = self.model.predict(obs, deterministic=True)
+        action, _ = self.model.predict(obs.astype(np.float32), deterministic=True)
+        if self.base is not None:
+            action = np.clip(action + self.base(raw), -1.0, 1.0)
         return action
 
     def reset(self) -> None:
-        pass
+        if self.base is not None:
+            self.base.reset()
 
 
 def make_policy(name: str, env, seed: int = 0):
@@ -211,6 +227,22 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--out", type=Path, default=Path("runs/view"), help="output folder (default runs/view)")
     v.add_argument("--sink", choices=("file", "spawn", "serve"), default="file", help=SINK_HELP)
     v.set_defaults(run=_view)
+    from agents import evaluate, train_ppo
+
+    t = sub.add_parser(
+        "train",
+        help="train a PPO baseline (stable-baselines3) on the native batched env",
+        description=train_ppo.__doc__.strip().splitlines()[0],
+    )
+    train_ppo.add_arguments(t)
+    t.set_defaults(run=train_ppo.run_from_args)
+    e = sub.add_parser(
+        "eval",
+        help="compare PPO checkpoints, the scripted controller and the zero residual",
+        description=evaluate.__doc__.strip().splitlines()[0],
+    )
+    evaluate.add_arguments(e)
+    e.set_defaults(run=evaluate.run_from_args)
     return ap
 
 

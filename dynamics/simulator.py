@@ -968,6 +968,15 @@ class BatchSimulator:
         self.reset_robot(k, q, v)
         return q
 
+    def set_floor(self, **fields: float | str) -> FloorParams:
+        """Change floor parameters (``FloorParams`` fields: stiffness, damping, friction, …) for every
+        robot from the next step on; validated as the YAML is. Returns the new parameters."""
+        import dataclasses
+
+        self.floor = FloorParams.from_dict({**dataclasses.asdict(self.floor), **fields}, where="set_floor")
+        self._floor = self.floor.packed()
+        return self.floor
+
     def set_pd_gains(self, kp: Array | float, kd: Array | float) -> None:
         """Joint PD gains (N·m/rad, N·m·s/rad), per joint or one for all; 0 disables PD."""
         kp = np.broadcast_to(np.asarray(kp, dtype=float), (self.model.njoints,))

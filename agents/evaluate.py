@@ -1,0 +1,268 @@
+"""Evaluation harness: PPO checkpoints, the scripted ZMP controller and the zero-residual reference
+player on equal terms, nominal and under disturbances.
+
+    rh1 eval [--ppo CKPT.zip ...] [--episodes 20] [--seed 0] [--push-impulse 8 12]
+             [--floor-stiffness 5e4 2e5] [--floor-damping 50 200] [--floor-friction 0.5 1.0]
+             [--out runs/eval] [--curve RUN_DIR]
+
+For every condition (``nominal``; ``pushes``: horizontal pushes on the pelvis at random times;
+``floor``: K_f, K_d, μ drawn per episode) every controller plays the same seeded episodes (seed
+s draws the same reference gait, the same pushes and the same floor for all). Per controller and
+condition: mean return (± std), fall rate, distance, forward speed, ZMP inside the planned support
+polygon (% of single-support steps), ZMP and COG tracking RMS against the reference, and energy
+per metre (Σ|τ θ̇| Δt / distance). Prints a table and writes ``results.csv``, ``results.json``
+(and ``episodes.csv``, one row per episode) to ``--out``; ``--curve`` draws a training run's
+learning curve from its ``evaluations.npz``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import rh1_env  # noqa: F401  (registers Rh1Walk-v0)
+from rh1_env.gait.footsteps import points_in_convex_polygon
+
+PUSHES = {"push_impulse": (8.0, 12.0), "push_interval": (2.0, 4.0)}
+FLOOR = {"stiffness": (5.0e4, 2.0e5), "damping": (50.0, 200.0), "friction": (0.5, 1.0)}
+
+
+@dataclass
+class EpisodeResult:
+    controller: str
+    condition: str
+    seed: int
+    ret: float
+    steps: int
+    fell: bool
+    distance: float  # m, pelvis travel in the plane
+    speed: float  # m/s
+    zmp_in_polygon: float  # fraction of single-support steps (ZMP on the floor)
+    zmp_rms: float  # m
+    com_rms: float  # m
+    energy_per_m: float  # J/m
+    pushes: int
+
+
+def run_episode(env, policy, seed: int, controller: str, condition: str, floor: dict | None = None) -> EpisodeResult:
+    """One seeded episode of ``policy`` (obs → action) with the measurements the table needs."""
+    u = env.unwrapped
+    sim = u.core.sim
+    if floor is not None:
+        sim.set_floor(**floor)
+    obs, _ = env.reset(seed=seed)
+    if hasattr(policy, "reset"):
+        policy.reset()
+    ref = u.reference
+    q0 = sim.q[0, :2].copy()
+    ret, n, energy = 0.0, 0, 0.0
+    e_zmp, e_com, inside, single = [], [], 0, 0
+    dt = u.dt
+    while True:
+        obs, r, term, trunc, info = env.step(policy(obs))
+        ret += r
+        n += 1
+        energy += float(np.abs(sim.applied_torque[0] * sim.v[0, 6:]).sum()) * dt
+        k = ref.index(info["time"])
+        c = sim.com()[0]
+        e_com.append(np.sum((c[:2] - ref.com[k, :2]) ** 2))
+        if sim.in_contact()[0]:
+            z = sim.zmp()[0, :2]
+            e_zmp.append(np.sum((z - ref.zmp[k]) ** 2))
+            if ref.phase[k] != 0:
+                single += 1
+                poly = ref.support_polygon(k)
+                inside += int(len(poly) >= 3 and bool(points_in_convex_polygon(z[None], poly)[0]))
+        if term or trunc:
+            break
+    dist = float(np.linalg.norm(sim.q[0, :2] - q0))
+    return EpisodeResult(
+        controller,
+        condition,
+        seed,
+        ret,
+        n,
+        bool(term),
+        dist,
+        dist / (n * dt),
+        inside / max(single, 1),
+        float(np.sqrt(np.mean(e_zmp))) if e_zmp else float("nan"),
+        float(np.sqrt(np.mean(e_com))),
+        energy / max(dist, 1e-3),
+        int(info["pushes"]),
+    )
+
+
+def evaluate(
+    controllers: dict[str, str],
+    episodes: int = 20,
+    seed: int = 0,
+    pushes: dict | None = None,
+    floor: dict | None = None,
+    conditions: tuple[str, ...] = ("nominal", "pushes", "floor"),
+    env_kwargs: dict | None = None,
+) -> list[EpisodeResult]:
+    """Every controller (name → ``zero`` | ``scripted`` | checkpoint path) on every condition."""
+    from agents.cli import make_policy
+
+    pushes = PUSHES if pushes is None else pushes
+    floor = FLOOR if floor is None else floor
+    out = []
+    for cond in conditions:
+        kw = dict(env_kwargs or {})
+        if cond == "pushes":
+            kw.update(pushes)
+        env = gym.make("Rh1Walk-v0", **kw)
+        nominal_floor = {k: getattr(env.unwrapped.core.sim.floor, k) for k in floor}
+        for name, spec in controllers.items():
+            policy = make_policy(spec, env, seed)
+            for e in range(episodes):
+                s = seed + e
+                fl = nominal_floor
+                if cond == "floor":  # drawn from the seed alone: the same floor for every controller
+                    g = np.random.default_rng([s, 7])
+                    fl = {k: float(g.uniform(lo, hi)) for k, (lo, hi) in floor.items()}
+                out.append(run_episode(env, policy, s, name, cond, fl))
+        env.close()
+    return out
+
+
+def summarize(results: list[EpisodeResult]) -> list[dict]:
+    rows = []
+    keys = sorted({(r.condition, r.controller) for r in results}, key=lambda x: (x[0], x[1]))
+    order = {"nominal": 0, "pushes": 1, "floor": 2}
+    for cond, ctrl in sorted(keys, key=lambda x: (order.get(x[0], 9), x[1])):
+        rs = [r for r in results if r.condition == cond and r.controller == ctrl]
+        rows.append(
+            {
+                "condition": cond,
+                "controller": ctrl,
+                "episodes": len(rs),
+                "return": float(np.mean([r.ret for r in rs])),
+                "return_std": float(np.std([r.ret for r in rs])),
+                "fall_rate": float(np.mean([r.fell for r in rs])),
+                "distance_m": float(np.mean([r.distance for r in rs])),
+                "speed_m_s": float(np.mean([r.speed for r in rs])),
+                "zmp_in_polygon": float(np.mean([r.zmp_in_polygon for r in rs])),
+                "zmp_rms_cm": 100 * float(np.nanmean([r.zmp_rms for r in rs])),
+                "com_rms_cm": 100 * float(np.mean([r.com_rms for r in rs])),
+                "energy_J_per_m": float(np.mean([r.energy_per_m for r in rs])),
+            }
+        )
+    return rows
+
+
+def table(rows: list[dict]) -> str:
+    head = (
+        f"{'condition':<9} {'controller':<22} {'return':>15} {'falls':>6} {'dist m':>7} {'m/s':>6} "
+        f"{'ZMP in SP':>9} {'ZMP cm':>7} {'COG cm':>7} {'J/m':>7}"
+    )
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        lines.append(
+            f"{r['condition']:<9} {r['controller']:<22} {r['return']:>8.0f} ± {r['return_std']:<4.0f} "
+            f"{100 * r['fall_rate']:>5.0f}% {r['distance_m']:>7.2f} {r['speed_m_s']:>6.3f} "
+            f"{100 * r['zmp_in_polygon']:>8.1f}% {r['zmp_rms_cm']:>7.2f} {r['com_rms_cm']:>7.2f} "
+            f"{r['energy_J_per_m']:>7.0f}"
+        )
+    return "\n".join(lines)
+
+
+def write(results: list[EpisodeResult], rows: list[dict], out: str | Path) -> Path:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "results.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    with open(out / "episodes.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(asdict(results[0])))
+        w.writeheader()
+        w.writerows(asdict(r) for r in results)
+    with open(out / "results.json", "w") as fh:
+        json.dump({"summary": rows, "episodes": [asdict(r) for r in results]}, fh, indent=1)
+    return out
+
+
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--ppo", type=Path, nargs="*", default=[], help="PPO checkpoint(s) (.zip, statistics beside)")
+    ap.add_argument("--no-baselines", action="store_true", help="skip the scripted and zero-residual controllers")
+    ap.add_argument("--episodes", type=int, default=20, help="episodes per controller and condition (default 20)")
+    ap.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
+    ap.add_argument(
+        "--conditions",
+        nargs="+",
+        default=["nominal", "pushes", "floor"],
+        choices=["nominal", "pushes", "floor"],
+        help="which conditions (default all three)",
+    )
+    ap.add_argument(
+        "--push-impulse",
+        type=float,
+        nargs=2,
+        default=PUSHES["push_impulse"],
+        metavar=("LO", "HI"),
+        help="push impulse range, N·s (default 8 12)",
+    )
+    ap.add_argument(
+        "--push-interval",
+        type=float,
+        nargs=2,
+        default=PUSHES["push_interval"],
+        metavar=("LO", "HI"),
+        help="seconds between pushes (default 2 4)",
+    )
+    for k, (lo, hi) in FLOOR.items():
+        ap.add_argument(
+            f"--floor-{k}",
+            type=float,
+            nargs=2,
+            default=(lo, hi),
+            metavar=("LO", "HI"),
+            help=f"floor {k} range of the floor condition (default {lo:g} {hi:g})",
+        )
+    ap.add_argument(
+        "--out", type=Path, default=Path("runs/eval"), help="folder for results.csv/json (default runs/eval)"
+    )
+    ap.add_argument("--curve", type=Path, default=None, help="a training run folder: draw its learning curve too")
+
+
+def run_from_args(args: argparse.Namespace) -> int:
+    from agents.train_ppo import learning_curve
+
+    controllers = {} if args.no_baselines else {"scripted ZMP": "scripted", "zero residual": "zero"}
+    for p in args.ppo:
+        controllers[f"PPO {p.parent.name}/{p.stem}"[:22]] = str(p)
+    if not controllers:
+        raise SystemExit("nothing to evaluate: give --ppo or drop --no-baselines")
+    results = evaluate(
+        controllers,
+        args.episodes,
+        args.seed,
+        pushes={"push_impulse": tuple(args.push_impulse), "push_interval": tuple(args.push_interval)},
+        floor={k: tuple(getattr(args, f"floor_{k}")) for k in FLOOR},
+        conditions=tuple(args.conditions),
+    )
+    rows = summarize(results)
+    print(table(rows))
+    out = write(results, rows, args.out)
+    print(f"\nwritten: {out / 'results.csv'}, {out / 'results.json'}, {out / 'episodes.csv'}")
+    if args.curve is not None:
+        print(f"learning curve: {learning_curve(args.curve, out / 'learning_curve.png')}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_arguments(ap)
+    return run_from_args(ap.parse_args(argv))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

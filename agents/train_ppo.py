@@ -1,0 +1,273 @@
+"""PPO baselines on Rh1Walk-v0 with stable-baselines3, on the native batched vector env.
+
+    rh1 train [--config configs/ppo/residual.yaml] [--name NAME] [--timesteps N] [--seed S] [--resume CKPT]
+
+Everything goes to ``runs/<name>/``: the config as used (``config.yaml``), ``best_model.zip``
+(EvalCallback) and ``final_model.zip``, each with its ``VecNormalize`` statistics beside it
+(``<model>_vecnormalize.pkl``), periodic checkpoints in ``checkpoints/``, the evaluation log
+``evaluations.npz`` and TensorBoard logs in ``tb/`` (when tensorboard is installed).
+``--resume`` continues from a checkpoint and its statistics.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import importlib.util
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+DEFAULT_CONFIG = REPO / "configs" / "ppo" / "residual.yaml"
+KEYS = {"seed", "total_timesteps", "n_envs", "base", "env", "ppo", "vecnormalize", "eval", "checkpoint_freq"}
+BASES = ("none", "scripted")
+
+
+def load_config(path: str | Path | None = None) -> dict:
+    """A PPO run's YAML (``configs/ppo/*.yaml``), checked; errors name the field."""
+    path = DEFAULT_CONFIG if path is None else Path(path)
+    with open(path) as fh:
+        cfg = yaml.safe_load(fh)
+    if not isinstance(cfg, dict):
+        raise ValueError(f"{path}: a PPO config must be a mapping")
+    unknown = set(cfg) - KEYS
+    if unknown:
+        raise ValueError(f"{path}: unknown field(s) {sorted(unknown)}; known: {sorted(KEYS)}")
+    for key in ("seed", "total_timesteps", "n_envs", "checkpoint_freq"):
+        if key in cfg and (isinstance(cfg[key], bool) or not isinstance(cfg[key], int) or cfg[key] < 0):
+            raise ValueError(f"{path}: {key} must be a non-negative integer, got {cfg[key]!r}")
+    for key in ("env", "ppo", "vecnormalize", "eval"):
+        if not isinstance(cfg.get(key, {}), dict):
+            raise ValueError(f"{path}: {key} must be a mapping")
+    if cfg.get("base", "none") not in BASES:
+        raise ValueError(f"{path}: base must be one of {BASES}, got {cfg['base']!r}")
+    out = {
+        "seed": 0,
+        "total_timesteps": 1_000_000,
+        "n_envs": 64,
+        "base": "none",
+        "env": {},
+        "ppo": {},
+        "vecnormalize": {},
+        "eval": {"freq": 100_000, "episodes": 5},
+        "checkpoint_freq": 500_000,
+        **cfg,
+    }
+    return out
+
+
+def _env_kwargs(env: dict) -> dict:
+    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in env.items()}
+
+
+def scripted_base_wrapper():
+    """A ``VecEnvWrapper`` that adds the scripted controller's action (:class:`ScriptedPolicy`, on the
+    raw observations) to the agent's: residual policy learning on top of the ZMP stabiliser."""
+    from stable_baselines3.common.vec_env import VecEnvWrapper
+
+    from agents.scripted import ScriptedPolicy
+
+    class ScriptedBase(VecEnvWrapper):
+        def __init__(self, venv) -> None:
+            super().__init__(venv)
+            self.base = ScriptedPolicy(venv.venv)
+            self._obs = None
+
+        def reset(self):
+            self._obs = self.venv.reset()
+            self.base.reset()
+            return self._obs
+
+        def step_async(self, actions) -> None:
+            a = np.clip(np.asarray(actions) + self.base(self._obs), -1.0, 1.0)
+            self.venv.step_async(a)
+
+        def step_wait(self):
+            obs, reward, done, infos = self.venv.step_wait()
+            if np.any(done):
+                self.base.reset(np.flatnonzero(done))
+            self._obs = obs
+            return obs, reward, done, infos
+
+    return ScriptedBase
+
+
+def make_vec_env(cfg: dict, n_envs: int, seed: int, training: bool = True):
+    """The native batched env (SB3 adapter), the scripted base if asked, episode statistics and
+    ``VecNormalize``."""
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from rh1_env.vector_env import SB3VecEnv
+
+    venv = SB3VecEnv(n_envs, parallel=n_envs > 1, **_env_kwargs(cfg["env"]))
+    venv.seed(seed)
+    if cfg.get("base", "none") == "scripted":
+        venv = scripted_base_wrapper()(venv)
+    venv = VecMonitor(venv)
+    vn = dict(cfg["vecnormalize"])
+    if not training:
+        vn.update(training=False, norm_reward=False)
+    return VecNormalize(venv, **vn)
+
+
+def run_config_for(model_path: str | Path) -> dict | None:
+    """The run config of a saved model: ``<stem>.yaml`` beside it, else ``config.yaml`` in its folder
+    or the folder above (checkpoints/); None if there is none."""
+    p = Path(model_path)
+    for c in (p.with_suffix(".yaml"), p.parent / "config.yaml", p.parent.parent / "config.yaml"):
+        if c.exists():
+            return load_config(c)
+    return None
+
+
+def vecnormalize_path(model_path: str | Path) -> Path:
+    """Where a model's ``VecNormalize`` statistics live: ``<stem>_vecnormalize.pkl`` beside it (SB3's
+    checkpoints: ``rl_model_vecnormalize_<n>_steps.pkl``)."""
+    p = Path(model_path)
+    if p.name.startswith("rl_model_"):
+        return p.with_name(p.name.replace("rl_model_", "rl_model_vecnormalize_").replace(".zip", ".pkl"))
+    return p.with_name(p.stem + "_vecnormalize.pkl")
+
+
+def train(
+    config: str | Path | dict | None = None,
+    name: str | None = None,
+    out: str | Path = "runs",
+    timesteps: int | None = None,
+    seed: int | None = None,
+    resume: str | Path | None = None,
+    progress: bool = True,
+    verbose: int = 0,
+) -> Path:
+    """Train (or resume) one PPO run; returns its folder."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    cfg = copy.deepcopy(config) if isinstance(config, dict) else load_config(config)
+    if timesteps is not None:
+        cfg["total_timesteps"] = int(timesteps)
+    if seed is not None:
+        cfg["seed"] = int(seed)
+    name = name or (Path(config).stem if isinstance(config, (str, Path)) else "ppo")
+    run = Path(out) / name
+    run.mkdir(parents=True, exist_ok=True)
+    with open(run / "config.yaml", "w") as fh:
+        yaml.safe_dump(cfg, fh, sort_keys=False)
+    n, s = int(cfg["n_envs"]), int(cfg["seed"])
+    venv = make_vec_env(cfg, n, s)
+    eval_env = make_vec_env(cfg, 1, s + 10_000, training=False)
+    tb = str(run / "tb") if importlib.util.find_spec("tensorboard") else None
+    if resume is not None:
+        stats = vecnormalize_path(resume)
+        if not stats.exists():
+            raise FileNotFoundError(f"--resume: no VecNormalize statistics {stats} beside {resume}")
+        venv = VecNormalize.load(str(stats), venv.venv)
+        model = PPO.load(resume, env=venv, device="cpu", tensorboard_log=tb)
+        if model.observation_space.shape != venv.observation_space.shape:
+            raise ValueError(
+                f"--resume: {resume} expects observations {model.observation_space.shape}, "
+                f"the env gives {venv.observation_space.shape}"
+            )
+    else:
+        model = PPO("MlpPolicy", venv, seed=s, device="cpu", tensorboard_log=tb, verbose=verbose, **cfg["ppo"])
+
+    class SaveStats(BaseCallback):
+        """Saves the training env's VecNormalize statistics beside each new best model."""
+
+        def _on_step(self) -> bool:
+            venv.save(str(run / "best_model_vecnormalize.pkl"))
+            return True
+
+    ev = cfg["eval"]
+    callbacks = CallbackList(
+        [
+            EvalCallback(
+                eval_env,
+                best_model_save_path=str(run),
+                log_path=str(run),
+                n_eval_episodes=int(ev["episodes"]),
+                eval_freq=max(int(ev["freq"]) // n, 1),
+                deterministic=True,
+                callback_on_new_best=SaveStats(),
+                verbose=verbose,
+            ),
+            CheckpointCallback(
+                save_freq=max(int(cfg["checkpoint_freq"]) // n, 1),
+                save_path=str(run / "checkpoints"),
+                save_vecnormalize=True,
+            ),
+        ]
+    )
+    bar = progress and importlib.util.find_spec("tqdm") is not None and importlib.util.find_spec("rich") is not None
+    t0 = time.perf_counter()
+    model.learn(int(cfg["total_timesteps"]), callback=callbacks, progress_bar=bar, reset_num_timesteps=resume is None)
+    wall = time.perf_counter() - t0
+    model.save(run / "final_model.zip")
+    venv.save(str(run / "final_model_vecnormalize.pkl"))
+    with open(run / "train_time.txt", "w") as fh:
+        fh.write(f"{wall:.1f} s for {model.num_timesteps} steps ({model.num_timesteps / wall:.0f} steps/s)\n")
+    venv.close()
+    eval_env.close()
+    return run
+
+
+def learning_curve(run: str | Path, out: str | Path | None = None) -> Path:
+    """PNG of the EvalCallback log (``evaluations.npz``): mean ± std return against env steps."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    run = Path(run)
+    log = np.load(run / "evaluations.npz")
+    steps, res = log["timesteps"], log["results"]
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    m, sd = res.mean(axis=1), res.std(axis=1)
+    ax.plot(steps, m, color="tab:blue", label="PPO (deterministic), evaluation episodes")
+    ax.fill_between(steps, m - sd, m + sd, color="tab:blue", alpha=0.2)
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("episode return")
+    ax.set_title(f"Learning curve: {run.name}")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    out = run / "learning_curve.png" if out is None else Path(out)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="PPO YAML (default configs/ppo/residual.yaml)")
+    ap.add_argument("--name", default=None, help="run name: runs/<name>/ (default: the config's name)")
+    ap.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of runs (default runs)")
+    ap.add_argument("--timesteps", type=int, default=None, help="override total_timesteps")
+    ap.add_argument("--seed", type=int, default=None, help="override seed")
+    ap.add_argument("--resume", type=Path, default=None, help="continue from this checkpoint (.zip)")
+    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def run_from_args(args: argparse.Namespace) -> int:
+    run = train(args.config, args.name, args.out, args.timesteps, args.seed, args.resume, not args.no_progress)
+    print(f"run: {run}  ({(run / 'train_time.txt').read_text().strip()})")
+    if (run / "evaluations.npz").exists():
+        print(f"learning curve: {learning_curve(run)}")
+    print(f"evaluate it:  rh1 eval --ppo {run / 'best_model.zip'}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_arguments(ap)
+    return run_from_args(ap.parse_args(argv))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
+
+
+__all__: list[Any] = ["learning_curve", "load_config", "make_vec_env", "train", "vecnormalize_path"]

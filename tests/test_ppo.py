@@ -1,0 +1,121 @@
+"""PPO baselines and the evaluation harness: a smoke run that trains, saves, reloads, resumes and
+evaluates; determinism of the evaluation; clear errors for a mismatched checkpoint."""
+
+from __future__ import annotations
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from agents.cli import main as cli_main
+from agents.cli import make_policy
+from agents.evaluate import evaluate, summarize
+from agents.train_ppo import learning_curve, load_config, train, vecnormalize_path
+
+TINY = {
+    "seed": 3,
+    "total_timesteps": 1024,
+    "n_envs": 4,
+    "env": {"push_impulse": [2.0, 4.0], "push_interval": [1.0, 2.0]},
+    "ppo": {"n_steps": 64, "batch_size": 128, "n_epochs": 2, "policy_kwargs": {"net_arch": [16, 16]}},
+    "vecnormalize": {"norm_obs": True, "norm_reward": True},
+    "eval": {"freq": 512, "episodes": 1},
+    "checkpoint_freq": 512,
+}
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    warnings.filterwarnings("ignore")
+    return train(dict(TINY), name="tiny", out=tmp_path_factory.mktemp("runs"), progress=False)
+
+
+def test_smoke_run_trains_saves_reloads_and_evaluates(run) -> None:
+    for f in (
+        "config.yaml",
+        "best_model.zip",
+        "best_model_vecnormalize.pkl",
+        "final_model.zip",
+        "final_model_vecnormalize.pkl",
+        "evaluations.npz",
+        "train_time.txt",
+    ):
+        assert (run / f).exists(), f
+    ckpts = sorted((run / "checkpoints").glob("rl_model_*_steps.zip"))
+    assert ckpts and vecnormalize_path(ckpts[0]).exists()
+    assert load_config(run / "config.yaml")["n_envs"] == 4
+    assert learning_curve(run).stat().st_size > 10_000
+    res = evaluate({"ppo": str(run / "final_model.zip"), "zero": "zero"}, episodes=1, conditions=("nominal",))
+    rows = summarize(res)
+    assert [r["controller"] for r in rows] == ["ppo", "zero"] and all(r["episodes"] == 1 for r in rows)
+    assert all(np.isfinite(r["return"]) and r["distance_m"] > 0 for r in rows)
+
+
+def test_resume_continues_from_a_checkpoint(run, tmp_path) -> None:
+    from stable_baselines3 import PPO
+
+    again = train(
+        dict(TINY, total_timesteps=256), name="again", out=tmp_path, resume=run / "final_model.zip", progress=False
+    )
+    assert PPO.load(again / "final_model.zip").num_timesteps > PPO.load(run / "final_model.zip").num_timesteps
+
+
+def test_evaluation_is_deterministic_for_a_seed() -> None:
+    a = evaluate({"s": "scripted"}, episodes=2, seed=4, conditions=("pushes", "floor"))
+    b = evaluate({"s": "scripted"}, episodes=2, seed=4, conditions=("pushes", "floor"))
+    assert [x.__dict__ for x in a] == [y.__dict__ for y in b]
+    assert any(x.pushes > 0 for x in a if x.condition == "pushes")
+
+
+def test_a_checkpoint_for_other_observations_fails_clearly(tmp_path) -> None:
+    from stable_baselines3 import PPO
+
+    other = PPO("MlpPolicy", gym.make("Pendulum-v1"), n_steps=64, batch_size=64, device="cpu")
+    other.save(tmp_path / "pendulum.zip")
+    env = gym.make("Rh1Walk-v0")
+    with pytest.raises(ValueError, match=r"expects observations of shape \(3,\).*\(104,\)"):
+        make_policy(str(tmp_path / "pendulum.zip"), env)
+
+
+def test_bad_config_fields_are_named(tmp_path) -> None:
+    p = tmp_path / "bad.yaml"
+    p.write_text("n_envs: -3\n")
+    with pytest.raises(ValueError, match="n_envs"):
+        load_config(p)
+    p.write_text("learning_rate: 0.1\n")
+    with pytest.raises(ValueError, match="learning_rate"):
+        load_config(p)
+    p.write_text("base: oracle\n")
+    with pytest.raises(ValueError, match="base"):
+        load_config(p)
+
+
+def test_cli_eval_writes_tables(tmp_path, capsys) -> None:
+    assert cli_main(["eval", "--episodes", "1", "--conditions", "nominal", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "scripted ZMP" in out and "zero residual" in out
+    for f in ("results.csv", "results.json", "episodes.csv"):
+        assert (tmp_path / f).stat().st_size > 0
+
+
+def test_scripted_base_is_added_to_the_policy(tmp_path) -> None:
+    from agents.scripted import ScriptedPolicy
+
+    cfg = dict(TINY, total_timesteps=256, base="scripted", eval={"freq": 10_000, "episodes": 1})
+    run = train(cfg, name="based", out=tmp_path, progress=False)
+    env = gym.make("Rh1Walk-v0")
+    pol = make_policy(str(run / "final_model.zip"), env)
+    assert pol.base is not None
+    obs, _ = env.reset(seed=1)
+    for _ in range(5):  # let the stabiliser's filter move off zero
+        obs, *_ = env.step(pol(obs))
+    raw = pol.model.predict(
+        np.clip((obs - pol.norm[0]) / pol.norm[1], -pol.norm[2], pol.norm[2]).astype(np.float32), deterministic=True
+    )[0]
+    ref = ScriptedPolicy(env)
+    ref.shift = pol.base.shift.copy()
+    np.testing.assert_allclose(pol(obs), np.clip(raw + ref(obs), -1, 1), atol=1e-6)
