@@ -120,6 +120,7 @@ class _SB3Policy:
             self.norm = (vn.obs_rms.mean, np.sqrt(vn.obs_rms.var + vn.epsilon), vn.clip_obs)
         cfg = run_config_for(path)
         self.base = ScriptedPolicy(env) if cfg is not None and cfg["base"] == "scripted" else None
+        self.gain = 1.0 if cfg is None else float(cfg["policy_gain"])
 
     def __call__(self, obs):
         raw = obs
@@ -128,7 +129,7 @@ class _SB3Policy:
             obs = np.clip((obs - mean) / std, -clip, clip)
         action, _ = self.model.predict(obs.astype(np.float32), deterministic=True)
         if self.base is not None:
-            action = np.clip(action + self.base(raw), -1.0, 1.0)
+            action = np.clip(self.gain * action + self.base(raw), -1.0, 1.0)
         return action
 
     def reset(self) -> None:

@@ -30,6 +30,7 @@ import rh1_env  # noqa: F401  (registers Rh1Walk-v0)
 from rh1_env.gait.footsteps import points_in_convex_polygon
 
 PUSHES = {"push_impulse": (8.0, 12.0), "push_interval": (2.0, 4.0)}
+PRETRAINED = Path(__file__).resolve().parent / "pretrained" / "residual_ppo.zip"
 FLOOR = {"stiffness": (5.0e4, 2.0e5), "damping": (50.0, 200.0), "friction": (0.5, 1.0)}
 
 
@@ -191,7 +192,13 @@ def write(results: list[EpisodeResult], rows: list[dict], out: str | Path) -> Pa
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--ppo", type=Path, nargs="*", default=[], help="PPO checkpoint(s) (.zip, statistics beside)")
+    ap.add_argument(
+        "--ppo",
+        type=Path,
+        nargs="*",
+        default=None,
+        help="PPO checkpoint(s) (.zip, statistics beside; default: agents/pretrained/residual_ppo.zip)",
+    )
     ap.add_argument("--no-baselines", action="store_true", help="skip the scripted and zero-residual controllers")
     ap.add_argument("--episodes", type=int, default=20, help="episodes per controller and condition (default 20)")
     ap.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
@@ -237,8 +244,9 @@ def run_from_args(args: argparse.Namespace) -> int:
     from agents.train_ppo import learning_curve
 
     controllers = {} if args.no_baselines else {"scripted ZMP": "scripted", "zero residual": "zero"}
-    for p in args.ppo:
-        controllers[f"PPO {p.parent.name}/{p.stem}"[:22]] = str(p)
+    ppo = ([PRETRAINED] if PRETRAINED.exists() else []) if args.ppo is None else args.ppo
+    for p in ppo:
+        controllers[("PPO pretrained" if p == PRETRAINED else f"PPO {p.parent.name}/{p.stem}")[:22]] = str(p)
     if not controllers:
         raise SystemExit("nothing to evaluate: give --ppo or drop --no-baselines")
     results = evaluate(

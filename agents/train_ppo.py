@@ -23,7 +23,8 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_CONFIG = REPO / "configs" / "ppo" / "residual.yaml"
-KEYS = {"seed", "total_timesteps", "n_envs", "base", "env", "ppo", "vecnormalize", "eval", "checkpoint_freq"}
+KEYS = {"seed", "total_timesteps", "n_envs", "base", "policy_gain", "env", "ppo", "vecnormalize", "eval",
+        "checkpoint_freq"}
 BASES = ("none", "scripted")
 
 
@@ -43,6 +44,9 @@ def load_config(path: str | Path | None = None) -> dict:
     for key in ("env", "ppo", "vecnormalize", "eval"):
         if not isinstance(cfg.get(key, {}), dict):
             raise ValueError(f"{path}: {key} must be a mapping")
+    g = cfg.get("policy_gain", 1.0)
+    if isinstance(g, bool) or not isinstance(g, (int, float)) or not 0.0 < g <= 1.0:
+        raise ValueError(f"{path}: policy_gain must be in (0, 1], got {g!r}")
     if cfg.get("base", "none") not in BASES:
         raise ValueError(f"{path}: base must be one of {BASES}, got {cfg['base']!r}")
     out = {
@@ -50,6 +54,7 @@ def load_config(path: str | Path | None = None) -> dict:
         "total_timesteps": 1_000_000,
         "n_envs": 64,
         "base": "none",
+        "policy_gain": 1.0,
         "env": {},
         "ppo": {},
         "vecnormalize": {},
@@ -64,9 +69,9 @@ def _env_kwargs(env: dict) -> dict:
     return {k: (tuple(v) if isinstance(v, list) else v) for k, v in env.items()}
 
 
-def scripted_base_wrapper():
+def scripted_base_wrapper(gain: float = 1.0):
     """A ``VecEnvWrapper`` that adds the scripted controller's action (:class:`ScriptedPolicy`, on the
-    raw observations) to the agent's: residual policy learning on top of the ZMP stabiliser."""
+    raw observations) to ``gain`` × the agent's: residual policy learning on the ZMP stabiliser."""
     from stable_baselines3.common.vec_env import VecEnvWrapper
 
     from agents.scripted import ScriptedPolicy
@@ -83,7 +88,7 @@ def scripted_base_wrapper():
             return self._obs
 
         def step_async(self, actions) -> None:
-            a = np.clip(np.asarray(actions) + self.base(self._obs), -1.0, 1.0)
+            a = np.clip(gain * np.asarray(actions) + self.base(self._obs), -1.0, 1.0)
             self.venv.step_async(a)
 
         def step_wait(self):
@@ -106,7 +111,7 @@ def make_vec_env(cfg: dict, n_envs: int, seed: int, training: bool = True):
     venv = SB3VecEnv(n_envs, parallel=n_envs > 1, **_env_kwargs(cfg["env"]))
     venv.seed(seed)
     if cfg.get("base", "none") == "scripted":
-        venv = scripted_base_wrapper()(venv)
+        venv = scripted_base_wrapper(float(cfg.get("policy_gain", 1.0)))(venv)
     venv = VecMonitor(venv)
     vn = dict(cfg["vecnormalize"])
     if not training:

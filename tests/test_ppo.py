@@ -119,3 +119,14 @@ def test_scripted_base_is_added_to_the_policy(tmp_path) -> None:
     ref = ScriptedPolicy(env)
     ref.shift = pol.base.shift.copy()
     np.testing.assert_allclose(pol(obs), np.clip(raw + ref(obs), -1, 1), atol=1e-6)
+
+
+def test_the_shipped_checkpoint_walks_on_the_scripted_base() -> None:
+    from agents.evaluate import PRETRAINED, run_episode
+
+    env = gym.make("Rh1Walk-v0")
+    pol = make_policy(str(PRETRAINED), env)
+    assert pol.base is not None and pol.gain == pytest.approx(0.2) and pol.norm is not None
+    a = run_episode(env, pol, 0, "ppo", "nominal")
+    b = run_episode(env, pol, 0, "ppo", "nominal")
+    assert not a.fell and a.steps == b.steps and a.ret == b.ret

@@ -2,16 +2,17 @@
 # already walks the reference (PD + feed-forward), `base: scripted` adds the scripted controller's
 # ZMP stabiliser, and the policy learns corrections on top of both (residual policy learning),
 # trained under random pushes on the pelvis so that it learns to recover from them.
-seed: 1
+seed: 5
 total_timesteps: 2000000
 n_envs: 64                      # robots in the native batched env (one compiled call per step)
 base: scripted                  # none | scripted: added to the policy's action (agents.scripted.ScriptedPolicy)
+policy_gain: 0.2                # action = scripted + 0.2 × policy: a gain of 1 drifted from the stabiliser
 env:                            # Rh1Walk-v0 keyword arguments (configs/env.yaml fields)
   action_mode: residual
   push_impulse: [6.0, 14.0]     # N·s, drawn per push
   push_interval: [2.0, 4.0]     # s between pushes
 ppo:                            # stable_baselines3.PPO arguments
-  learning_rate: 3.0e-5         # small steps: 1e-4 drifted away from the stabiliser within 100k steps
+  learning_rate: 1.0e-4
   n_steps: 128
   batch_size: 4096
   n_epochs: 10
@@ -23,7 +24,7 @@ ppo:                            # stable_baselines3.PPO arguments
   max_grad_norm: 0.5
   policy_kwargs:
     net_arch: [128, 128]
-    log_std_init: -2.5          # σ ≈ 0.08 of the ±1 action: ±0.02 rad of exploration
+    log_std_init: -1.0          # σ ≈ 0.37 × 0.2 gain × 0.25 rad: ±0.02 rad of exploration
 vecnormalize:
   norm_obs: true
   norm_reward: true
