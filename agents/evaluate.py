@@ -267,9 +267,12 @@ def run_from_args(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    add_arguments(ap)
-    return run_from_args(ap.parse_args(argv))
+    """``python -m agents.evaluate`` is ``rh1 eval``."""
+    import sys
+
+    from agents.cli import main as rh1
+
+    return rh1(["eval", *(sys.argv[1:] if argv is None else argv)])
 
 
 if __name__ == "__main__":
