@@ -108,6 +108,7 @@ def evaluate(
     floor: dict | None = None,
     conditions: tuple[str, ...] = ("nominal", "pushes", "floor"),
     env_kwargs: dict | None = None,
+    progress=None,
 ) -> list[EpisodeResult]:
     """Every controller (name → ``zero`` | ``scripted`` | checkpoint path) on every condition."""
     from agents.cli import make_policy
@@ -130,6 +131,8 @@ def evaluate(
                     g = np.random.default_rng([s, 7])
                     fl = {k: float(g.uniform(lo, hi)) for k, (lo, hi) in floor.items()}
                 out.append(run_episode(env, policy, s, name, cond, fl))
+                if progress is not None:
+                    progress(len(out), len(conditions) * len(controllers) * episodes)
         env.close()
     return out
 
@@ -241,6 +244,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def run_from_args(args: argparse.Namespace) -> int:
+    from agents.cli import Progress
     from agents.train_ppo import learning_curve
 
     controllers = {} if args.no_baselines else {"scripted ZMP": "scripted", "zero residual": "zero"}
@@ -256,6 +260,7 @@ def run_from_args(args: argparse.Namespace) -> int:
         pushes={"push_impulse": tuple(args.push_impulse), "push_interval": tuple(args.push_interval)},
         floor={k: tuple(getattr(args, f"floor_{k}")) for k in FLOOR},
         conditions=tuple(args.conditions),
+        progress=Progress("evaluating"),
     )
     rows = summarize(results)
     print(table(rows))
