@@ -35,10 +35,34 @@ import numpy as np
 from numpy.typing import NDArray
 
 import dynamics as dyn
+from dynamics.kinematics import frame_jacobian_world_aligned
+from rh1_env.core import leg_mask
 from rh1_env.gait.feedforward import contact_consistent_feedforward
 from rh1_env.gait.reference import ReferenceGait
 
 Array = NDArray[np.float64]
+LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch", "ankle_roll")
+
+
+def leg_joint_indices(model: dyn.Model) -> dict[str, NDArray]:
+    """Joint indices of each leg, hip yaw to ankle roll: {"l": …, "r": …}."""
+    return {s: np.array([model.joint_id(f"{s}_{j}") for j in LEG_JOINTS]) for s in "lr"}
+
+
+def leg_correction(model: dyn.Model, data, q: Array, shift: Array, leg_idx: dict[str, NDArray]) -> dict[str, Array]:
+    """Each leg's Δθ = J_leg⁻¹ (−Δ, 0) that moves the pelvis horizontally by Δ = ``shift`` over
+    its sole, J_leg the leg's 6 × 6 block of the world-aligned sole Jacobian (paper eq. 4) at q;
+    one forward-kinematics pass serves both soles."""
+    dyn.forward_kinematics(model, data, q)
+    twist = np.zeros(6)
+    twist[:2] = -shift
+    out = {}
+    for side in "lr":
+        fid = model.frame_id(f"{side}_sole")
+        frame_jacobian_world_aligned(model.topology, model.frame_parent, data.oMf, data.oMi, data.joint_twists, fid,
+                                     data.J)
+        out[side] = np.linalg.solve(data.J[:, 6 + leg_idx[side]], twist)
+    return out
 
 
 @dataclass
@@ -66,14 +90,12 @@ class ScriptedZMPController:
         self.gains = ScriptedGains() if gains is None else gains
         m = sim.model
         self.model = m
-        leg = np.array(["hip" in n or "knee" in n or "ankle" in n for n in m.joint_names])
+        leg = leg_mask(m)
         g = self.gains
         sim.set_pd_gains(np.where(leg, g.kp_leg, g.kp_upper), np.where(leg, g.kd_leg, g.kd_upper))
         self.tau_ff = contact_consistent_feedforward(m, ref) if g.feedforward else np.zeros((len(ref), m.njoints))
         self.substeps = max(1, round(ref.dt / sim.dt))
-        legs = ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch", "ankle_roll")
-        self._leg_idx = {s: np.array([m.joint_id(f"{s}_{j}") for j in legs]) for s in "lr"}
-        self._leg_cols = {s: 6 + self._leg_idx[s] for s in "lr"}
+        self._leg_idx = leg_joint_indices(m)
         self._data = m.create_data()
         self.shift = np.zeros(2)  # the stabiliser's filtered pelvis shift (m)
 
@@ -81,15 +103,6 @@ class ScriptedZMPController:
         """Put the robot at the start of the reference (its first sample), resting on the floor."""
         self.sim.reset()
         self.sim.batch.reset_robot_on_floor(0, self.ref.q[0])
-
-    def _leg_jacobians(self, k: int) -> list[Array]:
-        """For each leg: the 6 × 6 map from its joint rates to its sole twist relative to the
-        pelvis (world-aligned axes at the sole, paper eq. 4), at the reference configuration."""
-        out = []
-        for side in "lr":
-            J = dyn.frame_jacobian(self.model, self._data, self.ref.q[k], f"{side}_sole")
-            out.append(J[:, self._leg_cols[side]].copy())
-        return out
 
     def stabilize(self, k: int, q_target: Array) -> None:
         """COG–ZMP feedback through the legs (module doc): the pelvis target is moved horizontally
@@ -105,10 +118,8 @@ class ScriptedZMPController:
         self.shift += a * (target - self.shift)
         if not np.any(self.shift):
             return
-        twist = np.zeros(6)
-        twist[:2] = -self.shift
-        for side, J in zip("lr", self._leg_jacobians(k), strict=True):
-            q_target[self._leg_idx[side]] += np.linalg.solve(J, twist)
+        for side, dq in leg_correction(self.model, self._data, self.ref.q[k], self.shift, self._leg_idx).items():
+            q_target[self._leg_idx[side]] += dq  # at the reference configuration
 
     def step(self) -> None:
         """One control period: targets and feed-forward at the current time, then the substeps."""
@@ -230,8 +241,7 @@ class ScriptedPolicy:
         self.scale = float(cfg.residual_scale)
         self.dt = float(core.control_dt)
         self.s = observation_structure()
-        legs = ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch", "ankle_roll")
-        self._leg_idx = {s: np.array([m.joint_id(f"{s}_{j}") for j in legs]) for s in "lr"}
+        self._leg_idx = leg_joint_indices(m)
         self._data = m.create_data()
         self._q = m.neutral_configuration()
         self.shift = np.zeros((1, 2))
@@ -259,11 +269,7 @@ class ScriptedPolicy:
             if not np.any(self.shift[n]):
                 continue
             self._q[7:] = o[n, s["joint_pos"]]
-            twist = np.zeros(6)
-            twist[:2] = -self.shift[n]
-            for side in "lr":
-                J = dyn.frame_jacobian(self.model, self._data, self._q, f"{side}_sole")
-                idx = self._leg_idx[side]
-                act[n, idx] = np.linalg.solve(J[:, 6 + idx], twist) / self.scale
+            for side, dq in leg_correction(self.model, self._data, self._q, self.shift[n], self._leg_idx).items():
+                act[n, self._leg_idx[side]] = dq / self.scale
         np.clip(act, -1.0, 1.0, out=act)
         return act[0] if single else act

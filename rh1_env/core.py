@@ -36,6 +36,11 @@ REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "
 LOOKAHEAD = (0.0, 0.1, 0.2, 0.4)  # s: reference COG and ZMP now and ahead in the observation
 
 
+def leg_mask(model: dyn.Model) -> NDArray[np.bool_]:
+    """Which joints belong to the legs (hip, knee, ankle): they get the leg PD gains."""
+    return np.array(["hip" in n or "knee" in n or "ankle" in n for n in model.joint_names])
+
+
 class EnvConfigError(ValueError):
     """A bad environment argument or YAML field; the message names it."""
 
@@ -424,7 +429,7 @@ class WalkCore:
         self.sim = dyn.BatchSimulator(N, config=config.sim_config, parallel=parallel)
         self.model = m = self.sim.model
         self.nj = m.njoints
-        leg = np.array(["hip" in n or "knee" in n or "ankle" in n for n in m.joint_names])
+        leg = leg_mask(m)
         if config.action_mode == "torque":
             self.sim.set_pd_gains(0.0, 0.0)
         else:
