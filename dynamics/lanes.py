@@ -52,6 +52,8 @@ from .model import (
     JOINT_PRISMATIC,
     KIN_AXIS,
     KIN_G6,
+    KIN_H,
+    KIN_MASS,
     KIN_POS,
     KIN_ROT,
     TOPO_AXIS,
@@ -761,7 +763,7 @@ class LaneProgram:
         ]
         out += [k.source() for k in self.kernels]
         calls = "\n".join(f"        {n}(W, P, nl)" for n in pre + contacts)
-        others = [g for g in range(self.groups.shape[0]) if g not in self.foot_groups]
+        others = self.others
         if others:
             calls += f"""
         for k in range({len(others)}):
@@ -878,8 +880,9 @@ def run_parallel(WS, P, n_sub, states, tau_seq, target_seq, push, push_time, sim
     for blk in prange(WS.shape[0]):
         run_block(blk, WS, P, n_sub, states, tau_seq, target_seq, push, push_time, sim_time, applied, status)
 ''')
-        com = self.model.body_kin[:, 19:22] / np.maximum(self.model.body_kin[:, 18:19], 1e-300)
-        com[self.model.body_kin[:, 18] <= 0.0] = 0.0
+        kin = self.model.body_kin
+        com = kin[:, KIN_H : KIN_H + 3] / np.maximum(kin[:, KIN_MASS : KIN_MASS + 1], 1e-300)
+        com[kin[:, KIN_MASS] <= 0.0] = 0.0
         rows = ", ".join("(" + ", ".join(repr(float(x)) for x in row) + ")" for row in com)
         out.insert(6, f"COM = np.array([{rows}])")
         out.insert(7, "GROUPS = " + _array_literal(self.groups.astype(np.int64).reshape(-1, 3), "np.int64"))

@@ -550,7 +550,7 @@ def simulate_robot(
             push_time[r] -= dt
         sim_time[r] += dt
     report_robot(
-        r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, ab, world, fext, cforce, cp_foot,
+        r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, world, fext, cforce, cp_foot,
         foot_frames, meas
     )
 
@@ -568,7 +568,7 @@ def velocity_pass(topology, body_kin, q, v, work):
 
 @njit(cache=True, fastmath=FASTMATH)
 def report_robot(
-    r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, ab, world, fext, cforce, cp_foot,
+    r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, world, fext, cforce, cp_foot,
     foot_frames, meas
 ):
     """Contact forces and measurements of robot r at its current state (anchors untouched)."""
@@ -590,13 +590,13 @@ def report_robot(
 
 @njit(cache=True, fastmath=FASTMATH, parallel=True)
 def report_all(
-    topology, body_kin, groups, group_sphere, cp_local, floor, states, work, ab, world, fext, cforce, cp_foot,
+    topology, body_kin, groups, group_sphere, cp_local, floor, states, work, world, fext, cforce, cp_foot,
     foot_frames, meas
 ):
     """:func:`report_robot` for every robot (after the lane kernels' substeps)."""
     for r in prange(states.shape[0]):
         report_robot(
-            r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, ab, world, fext, cforce,
+            r, topology, body_kin, groups, group_sphere, cp_local, floor, states, work, world, fext, cforce,
             cp_foot, foot_frames, meas
         )
 
@@ -1124,27 +1124,24 @@ class BatchSimulator:
         run = mod.run_parallel if parallel else mod.run_serial
         run(ws, P, n_substeps, self.states, tau_seq, target_seq, self.push_wrench, self.push_time, self.time,
             self.applied_torque, self.status)
-        m = self.model
-        args = (m.topology, m.body_kin, self._groups, self._group_sphere, self._cp_local, self._floor, self.states,
-                self._work, self._ab, self._world, self._fext, self.contact_force, self._cp_foot, self._foot_frames,
-                self.measurements)
-        if self.parallel and self.num_robots > 1:
-            report_all(*args)
+        if self.num_robots == 1:
+            self._report_one(0)
         else:
-            report_robot(0, *args) if self.num_robots == 1 else report_all(*args)
+            report_all(*self._report_args())
 
     def _report_contacts(self, robot: int | None = None) -> None:
         """Contact forces and measurements at the current states (of one robot, or all) without stepping."""
         for r in range(self.num_robots) if robot is None else (int(robot),):
             self._report_one(r)
 
-    def _report_one(self, r: int) -> None:
+    def _report_args(self) -> tuple:
         m = self.model
-        report_robot(
-            r, m.topology, m.body_kin, self._groups, self._group_sphere, self._cp_local, self._floor, self.states,
-            self._work, self._ab, self._world, self._fext, self.contact_force, self._cp_foot, self._foot_frames,
-            self.measurements,
-        )
+        return (m.topology, m.body_kin, self._groups, self._group_sphere, self._cp_local, self._floor, self.states,
+                self._work, self._world, self._fext, self.contact_force, self._cp_foot, self._foot_frames,
+                self.measurements)
+
+    def _report_one(self, r: int) -> None:
+        report_robot(r, *self._report_args())
 
     # -- measurements -------------------------------------------------------------
     def foot_forces(self) -> Array:
