@@ -429,7 +429,8 @@ class EpisodeRecorder:
         rec.log("world/robot/pelvis", rr.Points3D.from_fields(radii=[0.01], colors=[(0, 0, 0)]), static=True)
         cps = batch.contacts
         loaded = f["cf"][:, :, 2] > 0.0
-        used = np.flatnonzero(loaded.any(axis=0))  # points that ever carry load
+        # the points whose positions are drawn: every one for the per-point arrows, else those that ever carry load
+        used = np.arange(cps.count) if self.contact_points else np.flatnonzero(loaded.any(axis=0))
         cpu = np.empty((n, len(used), 3))
         sphere_bottoms(
             wd,
@@ -486,7 +487,6 @@ class EpisodeRecorder:
             fz = np.where(loaded[:, sel], f["cf"][:, sel, 2], 0.0)
             tot = fz.sum(axis=1)
             cop = (fz[:, :, None] * f["cp"][:, sel]).sum(axis=1) / np.where(tot > 0, tot, 1.0)[:, None]
-            cop[tot <= 0] = np.nan
             ok = tot > 0
             ft = rr.TimeColumn("sim_time", duration=f["t"][ok])
             rec.send_columns(

@@ -99,6 +99,9 @@ def test_logged_robot_matches_forward_kinematics(walk) -> None:
         expect = np.array([(oMi[g.body] @ g.placement)[:3, 3] for g in boxes])
         got = np.array(centers[k].as_py())
         np.testing.assert_allclose(got, expect, atol=2e-6)  # float32 in the file
+    rb = batches["/world/forces/points"][0]
+    origins = np.array(rb.column(rb.schema.names.index("Arrows3D:origins"))[-1].as_py())
+    np.testing.assert_allclose(origins, sim.contact_positions(), atol=2e-6)  # every point, loaded or not
 
 
 def test_plots_follow_the_reference_and_the_measurements(walk) -> None:
