@@ -91,6 +91,35 @@ def _wait() -> None:  # pragma: no cover - interactive
         pass
 
 
+def scripted_gains(spec: str):
+    """``"k_com=0.4,k_zmp=0.4,leak=8"`` → ScriptedPolicy's :class:`ScriptedGains` with those fields
+    changed; a bad field or value raises ``ValueError`` naming it."""
+    from dataclasses import fields, replace
+
+    from agents.scripted import ScriptedGains
+
+    base = ScriptedGains(leak=10.0)  # ScriptedPolicy's default (its 50 Hz filter)
+    known = {f.name: f.type for f in fields(base)}
+    changes = {}
+    for item in filter(None, (x.strip() for x in spec.split(","))):
+        key, eq, val = item.partition("=")
+        key = key.strip()
+        if not eq or key not in known:
+            raise ValueError(f"scripted gains: {item!r} is not FIELD=VALUE with FIELD one of {sorted(known)}")
+        if known[key] in (bool, "bool"):
+            if val.strip().lower() not in ("true", "false"):
+                raise ValueError(f"scripted gains: {key} must be true or false, got {val!r}")
+            changes[key] = val.strip().lower() == "true"
+            continue
+        try:
+            changes[key] = float(val)
+        except ValueError:
+            raise ValueError(f"scripted gains: {key} must be a number, got {val!r}") from None
+        if not np.isfinite(changes[key]) or changes[key] < 0:
+            raise ValueError(f"scripted gains: {key} must be finite and ≥ 0, got {val!r}")
+    return replace(base, **changes)
+
+
 class _SB3Policy:
     """A stable-baselines3 checkpoint (``.zip``) as obs → action, with its ``VecNormalize`` statistics
     (``<stem>_vecnormalize.pkl`` or ``vecnormalize.pkl`` beside it) applied to the observations and,
@@ -121,6 +150,17 @@ class _SB3Policy:
         cfg = run_config_for(path)
         self.base = ScriptedPolicy(env) if cfg is not None and cfg["base"] == "scripted" else None
         self.gain = 1.0 if cfg is None else float(cfg["policy_gain"])
+        self.shift_gain = 0.0 if cfg is None else float(cfg["shift_gain"])
+        n_act = env.action_space.shape[0]
+        if self.base is not None:
+            from agents.train_ppo import policy_outputs
+
+            n_act = policy_outputs(n_act, self.gain, self.shift_gain)
+        if self.model.action_space.shape != (n_act,):
+            raise ValueError(
+                f"{path}: the policy gives actions of shape {self.model.action_space.shape}, its run config "
+                f"(base {cfg and cfg['base']}, shift_gain {self.shift_gain:g}) needs ({n_act},)"
+            )
 
     def __call__(self, obs):
         raw = obs
@@ -129,7 +169,9 @@ class _SB3Policy:
             obs = np.clip((obs - mean) / std, -clip, clip)
         action, _ = self.model.predict(obs.astype(np.float32), deterministic=True)
         if self.base is not None:
-            action = np.clip(self.gain * action + self.base(raw), -1.0, 1.0)
+            from agents.train_ppo import residual_action
+
+            action = residual_action(self.base, action, raw, self.gain, self.shift_gain)
         return action
 
     def reset(self) -> None:
@@ -138,9 +180,13 @@ class _SB3Policy:
 
 
 def make_policy(name: str, env, seed: int = 0):
-    """``zero``, ``scripted``, ``random`` or the path of an SB3 checkpoint → a callable obs → action."""
+    """``zero``, ``scripted``, ``random`` or the path of an SB3 checkpoint → a callable obs → action.
+    ``scripted:k_com=0.4,k_zmp=0.4,leak=8`` is the scripted controller with other stabiliser gains
+    (:class:`agents.scripted.ScriptedGains` fields; the rest keep ScriptedPolicy's defaults)."""
     from agents.scripted import ScriptedPolicy
 
+    if name.startswith("scripted:"):
+        return ScriptedPolicy(env, scripted_gains(name.partition(":")[2]))
     if name == "zero":
         return lambda obs: np.zeros(env.action_space.shape, dtype=np.float32)
     if name == "scripted":
@@ -150,7 +196,9 @@ def make_policy(name: str, env, seed: int = 0):
         return lambda obs: rng.uniform(-1.0, 1.0, env.action_space.shape)
     path = Path(name)
     if not path.exists():
-        raise SystemExit(f"--policy: {name!r} is neither zero, scripted, random nor an existing checkpoint file")
+        raise SystemExit(
+            f"--policy: {name!r} is neither zero, scripted, scripted:GAINS, random nor an existing checkpoint file"
+        )
     return _SB3Policy(path, env)
 
 

@@ -1,7 +1,7 @@
 """Evaluation harness: PPO checkpoints, the scripted ZMP controller and the zero-residual reference
 player on equal terms, nominal and under disturbances.
 
-    rh1 eval [--ppo CKPT.zip ...] [--episodes 20] [--seed 0] [--push-impulse 8 12]
+    rh1 eval [--ppo CKPT.zip ...] [--episodes 20] [--seed 0] [--push-impulse 8 12] [--scripted-gains K=V,...]
              [--floor-stiffness 5e4 2e5] [--floor-damping 50 200] [--floor-friction 0.5 1.0]
              [--out runs/eval] [--curve RUN_DIR]
 
@@ -203,6 +203,13 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
         help="PPO checkpoint(s) (.zip, statistics beside; default: agents/pretrained/residual_ppo.zip)",
     )
     ap.add_argument("--no-baselines", action="store_true", help="skip the scripted and zero-residual controllers")
+    ap.add_argument(
+        "--scripted-gains",
+        nargs="*",
+        default=[],
+        metavar="K=V,...",
+        help="also the scripted controller with these stabiliser gains, e.g. k_com=0.4,k_zmp=0.4,leak=8",
+    )
     ap.add_argument("--episodes", type=int, default=20, help="episodes per controller and condition (default 20)")
     ap.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
     ap.add_argument(
@@ -248,6 +255,12 @@ def run_from_args(args: argparse.Namespace) -> int:
     from agents.train_ppo import learning_curve
 
     controllers = {} if args.no_baselines else {"scripted ZMP": "scripted", "zero residual": "zero"}
+    from agents.cli import scripted_gains
+
+    for i, spec in enumerate(args.scripted_gains):
+        scripted_gains(spec)  # a bad field fails here, before any episode
+        controllers[f"scripted gains {i + 1}"] = f"scripted:{spec}"
+        print(f"scripted gains {i + 1}: {spec}")
     ppo = ([PRETRAINED] if PRETRAINED.exists() else []) if args.ppo is None else args.ppo
     for p in ppo:
         controllers[("PPO pretrained" if p == PRETRAINED else f"PPO {p.parent.name}/{p.stem}")[:22]] = str(p)

@@ -223,7 +223,7 @@ class ScriptedPolicy:
     Δθ = J_leg⁻¹ (−Δ, 0) with J_leg at the measured joint angles (pelvis-aligned axes). The
     action is Δθ / residual_scale on the leg joints (clipped to ±1), zero elsewhere.
 
-    Works on one observation (shape (104,)) or a batch (N, 100); :meth:`reset` clears the
+    Works on one observation (shape (104,)) or a batch (N, 104); :meth:`reset` clears the
     filter (all rows, or the rows given), as after an episode's reset.
     """
 
@@ -252,7 +252,10 @@ class ScriptedPolicy:
         else:
             self.shift[rows] = 0.0
 
-    def __call__(self, obs: Array) -> Array:
+    def __call__(self, obs: Array, shift_residual: Array | None = None) -> Array:
+        """The action for ``obs``; ``shift_residual`` (m, shape (2,) or (N, 2)) is added to the
+        stabiliser's pelvis-shift target before its low-pass filter (the task-space channel of a
+        residual policy, ``agents.train_ppo``)."""
         o = np.asarray(obs, dtype=float)
         single = o.ndim == 1
         o = np.atleast_2d(o)
@@ -263,6 +266,11 @@ class ScriptedPolicy:
         ref_z = o[:, s["ref_zmp_ahead"]][:, 0:2]
         on_floor = (o[:, s["foot_force"]].sum(axis=1) > 0.0)[:, None]
         target = g.k_com * (ref_c - o[:, s["com"]][:, :2]) + g.k_zmp * (o[:, s["zmp"]] - ref_z) * on_floor
+        if shift_residual is not None:
+            r = np.asarray(shift_residual, dtype=float)
+            if r.shape[-1] != 2 or r.reshape(-1, 2).shape[0] not in (1, o.shape[0]):
+                raise ValueError(f"shift_residual must have shape (2,) or ({o.shape[0]}, 2), got {r.shape}")
+            target = target + r.reshape(-1, 2)
         self.shift += min(1.0, self.dt * g.leak) * (target - self.shift)
         act = np.zeros((o.shape[0], self.model.njoints))
         for n in range(o.shape[0]):

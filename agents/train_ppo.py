@@ -23,8 +23,8 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_CONFIG = REPO / "configs" / "ppo" / "residual.yaml"
-KEYS = {"seed", "total_timesteps", "n_envs", "base", "policy_gain", "env", "ppo", "vecnormalize", "eval",
-        "checkpoint_freq"}
+KEYS = {"seed", "total_timesteps", "n_envs", "base", "policy_gain", "shift_gain", "env", "ppo", "vecnormalize",
+        "eval", "checkpoint_freq"}
 BASES = ("none", "scripted")
 
 
@@ -45,16 +45,24 @@ def load_config(path: str | Path | None = None) -> dict:
         if not isinstance(cfg.get(key, {}), dict):
             raise ValueError(f"{path}: {key} must be a mapping")
     g = cfg.get("policy_gain", 1.0)
-    if isinstance(g, bool) or not isinstance(g, (int, float)) or not 0.0 < g <= 1.0:
-        raise ValueError(f"{path}: policy_gain must be in (0, 1], got {g!r}")
+    if isinstance(g, bool) or not isinstance(g, (int, float)) or not 0.0 <= g <= 1.0:
+        raise ValueError(f"{path}: policy_gain must be in [0, 1], got {g!r}")
     if cfg.get("base", "none") not in BASES:
         raise ValueError(f"{path}: base must be one of {BASES}, got {cfg['base']!r}")
+    sg = cfg.get("shift_gain", 0.0)
+    if isinstance(sg, bool) or not isinstance(sg, (int, float)) or not 0.0 <= sg <= 0.2:
+        raise ValueError(f"{path}: shift_gain must be in [0, 0.2] m, got {sg!r}")
+    if sg > 0 and cfg.get("base", "none") != "scripted":
+        raise ValueError(f"{path}: shift_gain needs base: scripted (it feeds the scripted stabiliser)")
+    if g == 0 and sg == 0:
+        raise ValueError(f"{path}: policy_gain 0 needs shift_gain > 0 (else the policy has no output)")
     out = {
         "seed": 0,
         "total_timesteps": 1_000_000,
         "n_envs": 64,
         "base": "none",
         "policy_gain": 1.0,
+        "shift_gain": 0.0,
         "env": {},
         "ppo": {},
         "vecnormalize": {},
@@ -69,16 +77,40 @@ def _env_kwargs(env: dict) -> dict:
     return {k: (tuple(v) if isinstance(v, list) else v) for k, v in env.items()}
 
 
-def scripted_base_wrapper(gain: float = 1.0):
+def policy_outputs(nj: int, gain: float, shift_gain: float) -> int:
+    """How many outputs a residual policy on the scripted controller has: ``nj`` joint residuals if
+    ``gain`` > 0, then two pelvis-shift residuals if ``shift_gain`` > 0."""
+    return (nj if gain > 0 else 0) + (2 if shift_gain > 0 else 0)
+
+
+def residual_action(base, actions, obs, gain: float = 1.0, shift_gain: float = 0.0):
+    """The env action of a residual policy on the scripted controller: ``gain`` × the policy's joint
+    residuals + the scripted action (:class:`ScriptedPolicy` ``base`` on the raw observations),
+    clipped to ±1. With ``shift_gain`` > 0 the policy's last two outputs × ``shift_gain`` (m) are
+    added to the stabiliser's pelvis-shift target (a task-space residual); with ``gain`` 0 those
+    are its only outputs (:func:`policy_outputs`)."""
+    a = np.asarray(actions, dtype=float)
+    shift = shift_gain * a[..., -2:] if shift_gain > 0 else None
+    act = base(obs, shift)
+    if gain > 0:
+        act = act + gain * a[..., : base.model.njoints]
+    return np.clip(act, -1.0, 1.0)
+
+
+def scripted_base_wrapper(gain: float = 1.0, shift_gain: float = 0.0):
     """A ``VecEnvWrapper`` that adds the scripted controller's action (:class:`ScriptedPolicy`, on the
-    raw observations) to ``gain`` × the agent's: residual policy learning on the ZMP stabiliser."""
+    raw observations) to ``gain`` × the agent's: residual policy learning on the ZMP stabiliser
+    (:func:`residual_action`; ``shift_gain`` > 0 adds the two pelvis-shift outputs, and its action
+    space has :func:`policy_outputs` dimensions)."""
+    from gymnasium import spaces
     from stable_baselines3.common.vec_env import VecEnvWrapper
 
     from agents.scripted import ScriptedPolicy
 
     class ScriptedBase(VecEnvWrapper):
         def __init__(self, venv) -> None:
-            super().__init__(venv)
+            n = policy_outputs(venv.action_space.shape[0], gain, shift_gain)
+            super().__init__(venv, action_space=spaces.Box(-1.0, 1.0, (n,), dtype=np.float32))
             self.base = ScriptedPolicy(venv.venv)
             self._obs = None
 
@@ -88,8 +120,7 @@ def scripted_base_wrapper(gain: float = 1.0):
             return self._obs
 
         def step_async(self, actions) -> None:
-            a = np.clip(gain * np.asarray(actions) + self.base(self._obs), -1.0, 1.0)
-            self.venv.step_async(a)
+            self.venv.step_async(residual_action(self.base, actions, self._obs, gain, shift_gain))
 
         def step_wait(self):
             obs, reward, done, infos = self.venv.step_wait()
@@ -111,7 +142,7 @@ def make_vec_env(cfg: dict, n_envs: int, seed: int, training: bool = True):
     venv = SB3VecEnv(n_envs, parallel=n_envs > 1, **_env_kwargs(cfg["env"]))
     venv.seed(seed)
     if cfg.get("base", "none") == "scripted":
-        venv = scripted_base_wrapper(float(cfg.get("policy_gain", 1.0)))(venv)
+        venv = scripted_base_wrapper(float(cfg.get("policy_gain", 1.0)), float(cfg.get("shift_gain", 0.0)))(venv)
     venv = VecMonitor(venv)
     vn = dict(cfg["vecnormalize"])
     if not training:

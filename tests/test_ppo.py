@@ -92,6 +92,15 @@ def test_bad_config_fields_are_named(tmp_path) -> None:
     p.write_text("base: oracle\n")
     with pytest.raises(ValueError, match="base"):
         load_config(p)
+    p.write_text("shift_gain: 0.02\n")  # the pelvis-shift channel feeds the scripted stabiliser
+    with pytest.raises(ValueError, match="shift_gain needs base: scripted"):
+        load_config(p)
+    p.write_text("base: scripted\nshift_gain: 0.5\n")
+    with pytest.raises(ValueError, match="shift_gain must be in"):
+        load_config(p)
+    p.write_text("base: scripted\npolicy_gain: 0\n")  # no joint residuals and no shift: no output
+    with pytest.raises(ValueError, match="policy_gain 0 needs shift_gain"):
+        load_config(p)
 
 
 def test_cli_eval_writes_tables(tmp_path, capsys) -> None:
@@ -130,3 +139,67 @@ def test_the_shipped_checkpoint_walks_on_the_scripted_base() -> None:
     a = run_episode(env, pol, 0, "ppo", "nominal")
     b = run_episode(env, pol, 0, "ppo", "nominal")
     assert not a.fell and a.steps == b.steps and a.ret == b.ret
+
+
+def test_shift_residual_enters_the_stabiliser_filter() -> None:
+    """A pelvis-shift residual r adds α r to the filtered shift (the filter is linear: α = dt × leak)."""
+    from agents.scripted import ScriptedPolicy
+
+    env = gym.make("Rh1Walk-v0")
+    obs, _ = env.reset(seed=2)
+    for _ in range(3):
+        obs, *_ = env.step(np.zeros(21))
+    a, b = ScriptedPolicy(env), ScriptedPolicy(env)
+    r = np.array([0.012, -0.007])
+    act_a, act_b = a(obs), b(obs, r)
+    alpha = min(1.0, env.unwrapped.dt * a.gains.leak)
+    np.testing.assert_allclose(b.shift - a.shift, alpha * r[None], atol=1e-15)
+    assert np.abs(act_b - act_a).max() > 1e-3  # the legs move with it
+    with pytest.raises(ValueError, match="shift_residual"):
+        b(obs, np.zeros(3))
+
+
+@pytest.mark.parametrize("gain", [0.5, 0.0])
+def test_the_pelvis_shift_channel_is_added_to_the_policy(tmp_path, gain) -> None:
+    """Joint residuals (gain > 0) and the two pelvis-shift outputs, or the shift outputs alone (gain 0)."""
+    from agents.scripted import ScriptedPolicy
+
+    cfg = dict(TINY, total_timesteps=256, base="scripted", policy_gain=gain, shift_gain=0.02,
+               eval={"freq": 10_000, "episodes": 1})
+    run = train(cfg, name="shifted", out=tmp_path, progress=False)
+    env = gym.make("Rh1Walk-v0")
+    pol = make_policy(str(run / "final_model.zip"), env)
+    n = 23 if gain > 0 else 2
+    assert pol.model.action_space.shape == (n,) and pol.shift_gain == pytest.approx(0.02)
+    obs, _ = env.reset(seed=1)
+    for _ in range(5):
+        obs, *_ = env.step(pol(obs))
+    z = np.clip((obs - pol.norm[0]) / pol.norm[1], -pol.norm[2], pol.norm[2]).astype(np.float32)
+    raw = pol.model.predict(z, deterministic=True)[0]
+    ref = ScriptedPolicy(env)
+    ref.shift = pol.base.shift.copy()
+    want = ref(obs, 0.02 * raw[-2:]) + (gain * raw[:21] if gain > 0 else 0.0)
+    np.testing.assert_allclose(pol(obs), np.clip(want, -1, 1), atol=1e-6)
+    # the same checkpoint under a run config without the channel: a clear error, not a silent misuse
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "model.zip").write_bytes((run / "final_model.zip").read_bytes())
+    (other / "config.yaml").write_text("base: scripted\n")
+    with pytest.raises(ValueError, match=rf"actions of shape \({n},\).*needs \(21,\)"):
+        make_policy(str(other / "model.zip"), env)
+
+
+def test_scripted_gains_spec() -> None:
+    from agents.cli import scripted_gains
+    from agents.scripted import ScriptedGains, ScriptedPolicy
+
+    g = scripted_gains("k_com=0.4, k_zmp=0.4,leak=8")
+    assert g == ScriptedGains(k_com=0.4, k_zmp=0.4, leak=8.0)
+    assert scripted_gains("") == ScriptedGains(leak=10.0) == ScriptedPolicy(gym.make("Rh1Walk-v0")).gains
+    assert scripted_gains("stabilizer=false").stabilizer is False
+    for bad, field in (("k_cog=1", "k_cog"), ("leak=fast", "leak"), ("k_com=-1", "k_com"), ("k_zmp", "k_zmp")):
+        with pytest.raises(ValueError, match=field):
+            scripted_gains(bad)
+    env = gym.make("Rh1Walk-v0")
+    pol = make_policy("scripted:k_com=0.4,k_zmp=0.4,leak=8", env)
+    assert pol.gains == g
