@@ -135,7 +135,8 @@ def test_the_shipped_checkpoint_walks_on_the_scripted_base() -> None:
 
     env = gym.make("Rh1Walk-v0")
     pol = make_policy(str(PRETRAINED), env)
-    assert pol.base is not None and pol.gain == pytest.approx(0.2) and pol.norm is not None
+    assert pol.base is not None and pol.gain == pytest.approx(0.1) and pol.norm is not None
+    assert pol.shift_gain == pytest.approx(0.03) and pol.model.action_space.shape == (23,)
     a = run_episode(env, pol, 0, "ppo", "nominal")
     b = run_episode(env, pol, 0, "ppo", "nominal")
     assert not a.fell and a.steps == b.steps and a.ret == b.ret

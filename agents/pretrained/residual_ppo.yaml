@@ -1,8 +1,9 @@
 seed: 5
-total_timesteps: 2000000
+total_timesteps: 3000000
 n_envs: 64
 base: scripted
-policy_gain: 0.2
+policy_gain: 0.1
+shift_gain: 0.03
 env:
   action_mode: residual
   push_impulse:
@@ -10,7 +11,7 @@ env:
   - 14.0
   push_interval:
   - 2.0
-  - 4.0
+  - 6.0
 ppo:
   learning_rate: 0.0001
   n_steps: 128
@@ -26,7 +27,7 @@ ppo:
     net_arch:
     - 128
     - 128
-    log_std_init: -1.0
+    log_std_init: -2.3
 vecnormalize:
   norm_obs: true
   norm_reward: true

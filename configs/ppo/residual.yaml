@@ -1,16 +1,19 @@
 # PPO on Rh1Walk-v0 with residual joint targets (the default baseline): the env's zero action
 # already walks the reference (PD + feed-forward), `base: scripted` adds the scripted controller's
-# ZMP stabiliser, and the policy learns corrections on top of both (residual policy learning),
-# trained under random pushes on the pelvis so that it learns to recover from them.
+# ZMP stabiliser, and the policy learns corrections on top of both (residual policy learning):
+# 21 joint residuals and 2 pelvis-shift residuals fed to the stabiliser. Trained under random
+# pushes on the pelvis so that it learns to recover from them. agents/pretrained/residual_ppo.zip
+# is this run's final model (docs/baselines.md).
 seed: 5
-total_timesteps: 2000000
+total_timesteps: 3000000        # 7 min on a 2-core CPU
 n_envs: 64                      # robots in the native batched env (one compiled call per step)
 base: scripted                  # none | scripted: added to the policy's action (agents.scripted.ScriptedPolicy)
-policy_gain: 0.2                # action = scripted + 0.2 × policy: a gain of 1 drifted from the stabiliser
+policy_gain: 0.1                # joint residual: action = scripted + 0.1 × policy[:21] (0.2 fell on flat floor)
+shift_gain: 0.03                # m: policy[21:23] × 0.03 is added to the stabiliser's pelvis-shift target
 env:                            # Rh1Walk-v0 keyword arguments (configs/env.yaml fields)
   action_mode: residual
   push_impulse: [6.0, 14.0]     # N·s, drawn per push
-  push_interval: [2.0, 4.0]     # s between pushes
+  push_interval: [2.0, 6.0]     # s between pushes: calm stretches too (2–4 s only: flat-floor falls)
 ppo:                            # stable_baselines3.PPO arguments
   learning_rate: 1.0e-4
   n_steps: 128
@@ -24,7 +27,9 @@ ppo:                            # stable_baselines3.PPO arguments
   max_grad_norm: 0.5
   policy_kwargs:
     net_arch: [128, 128]
-    log_std_init: -1.0          # σ ≈ 0.37 × 0.2 gain × 0.25 rad: ±0.02 rad of exploration
+    log_std_init: -2.3          # σ = 0.1: small exploration. With the scripted base and σ = 0.37 (log_std -1)
+                                # all 128 of 128 episodes under the training pushes fell (23 at σ = 0.1,
+                                # 15 with no noise): PPO learnt in a regime unlike the deterministic evaluation
 vecnormalize:
   norm_obs: true
   norm_reward: true
