@@ -3,7 +3,7 @@ player on equal terms, nominal and under disturbances.
 
     rh1 eval [--ppo CKPT.zip ...] [--episodes 20] [--seed 0] [--push-impulse 8 12] [--scripted-gains K=V,...]
              [--floor-stiffness 5e4 2e5] [--floor-damping 50 200] [--floor-friction 0.5 1.0]
-             [--out runs/eval] [--curve RUN_DIR]
+             [--out runs/eval] [--curve RUN_DIR] [--batch 50]
 
 For every condition (``nominal``; ``pushes``: horizontal pushes on the pelvis at random times;
 ``floor``: K_f, K_d, μ drawn per episode) every controller plays the same seeded episodes (seed
@@ -51,53 +51,71 @@ class EpisodeResult:
     pushes: int
 
 
-def run_episode(env, policy, seed: int, controller: str, condition: str, floor: dict | None = None) -> EpisodeResult:
-    """One seeded episode of ``policy`` (obs → action) with the measurements the table needs."""
-    u = env.unwrapped
-    sim = u.core.sim
-    if floor is not None:
-        sim.set_floor(**floor)
-    obs, _ = env.reset(seed=seed)
+def run_episodes(venv, policy, seeds, controller: str, condition: str) -> list[EpisodeResult]:
+    """One seeded episode per robot of the native vector env ``venv`` (``len(seeds)`` robots), all
+    played by ``policy`` (batched obs → action) in one batch, with the measurements the table
+    needs. Robot i gives the numbers of a single env reset with ``seeds[i]``."""
+    core = venv.core
+    sim = core.sim
+    N = venv.num_envs
+    if len(seeds) != N:
+        raise ValueError(f"seeds: {len(seeds)} for a vector env of {N} robots")
+    obs, _ = venv.reset(seed=[int(s) for s in seeds])
     if hasattr(policy, "reset"):
         policy.reset()
-    ref = u.reference
-    q0 = sim.q[0, :2].copy()
-    ret, n, energy = 0.0, 0, 0.0
-    e_zmp, e_com, inside, single = [], [], 0, 0
-    dt = u.dt
-    while True:
-        obs, r, term, trunc, info = env.step(policy(obs))
-        ret += r
-        n += 1
-        energy += float(np.abs(sim.applied_torque[0] * sim.v[0, 6:]).sum()) * dt
-        k = ref.index(info["time"])
-        c = sim.com()[0]
-        e_com.append(np.sum((c[:2] - ref.com[k, :2]) ** 2))
-        if sim.in_contact()[0]:
-            z = sim.zmp()[0, :2]
-            e_zmp.append(np.sum((z - ref.zmp[k]) ** 2))
-            if ref.phase[k] != 0:
-                single += 1
-                poly = ref.support_polygon(k)
-                inside += int(len(poly) >= 3 and bool(points_in_convex_polygon(z[None], poly)[0]))
-        if term or trunc:
-            break
-    dist = float(np.linalg.norm(sim.q[0, :2] - q0))
-    return EpisodeResult(
-        controller,
-        condition,
-        seed,
-        ret,
-        n,
-        bool(term),
-        dist,
-        dist / (n * dt),
-        inside / max(single, 1),
-        float(np.sqrt(np.mean(e_zmp))) if e_zmp else float("nan"),
-        float(np.sqrt(np.mean(e_com))),
-        energy / max(dist, 1e-3),
-        int(info["pushes"]),
-    )
+    refs = [g.ref for g in core.gaits]
+    q0 = sim.q[:, :2].copy()
+    shape = venv.action_space.shape
+    alive = np.ones(N, dtype=bool)
+    ret, steps, energy = np.zeros(N), np.zeros(N, dtype=np.int64), np.zeros(N)
+    e_zmp: list[list[float]] = [[] for _ in range(N)]
+    e_com: list[list[float]] = [[] for _ in range(N)]
+    inside, single = np.zeros(N, dtype=np.int64), np.zeros(N, dtype=np.int64)
+    fell, dist, pushes = np.zeros(N, dtype=bool), np.zeros(N), np.zeros(N, dtype=np.int64)
+    dt = venv.dt
+    while alive.any():
+        obs, r, term, trunc, info = venv.step(np.broadcast_to(policy(obs), shape))
+        rows = np.flatnonzero(alive)
+        ret[rows] += r[rows]
+        steps[rows] += 1
+        power = np.abs(sim.applied_torque * sim.v[:, 6:])
+        com, contact, zmp = sim.com(), sim.in_contact(), sim.zmp()
+        for i in rows:
+            ref = refs[i]
+            energy[i] += float(power[i].sum()) * dt
+            k = ref.index(info["time"][i])
+            e_com[i].append(np.sum((com[i, :2] - ref.com[k, :2]) ** 2))
+            if contact[i]:
+                z = zmp[i, :2]
+                e_zmp[i].append(np.sum((z - ref.zmp[k]) ** 2))
+                if ref.phase[k] != 0:
+                    single[i] += 1
+                    poly = ref.support_polygon(k)
+                    inside[i] += int(len(poly) >= 3 and bool(points_in_convex_polygon(z[None], poly)[0]))
+        done = rows[(term | trunc)[rows]]
+        fell[done] = term[done]
+        for i in done:  # one row at a time: the 1-D norm, bit for bit that of a single env
+            dist[i] = np.linalg.norm(sim.q[i, :2] - q0[i])
+        pushes[done] = info["pushes"][done]
+        alive[done] = False
+    return [
+        EpisodeResult(
+            controller,
+            condition,
+            int(seeds[i]),
+            float(ret[i]),
+            int(steps[i]),
+            bool(fell[i]),
+            float(dist[i]),
+            float(dist[i] / (steps[i] * dt)),
+            float(inside[i] / max(single[i], 1)),
+            float(np.sqrt(np.mean(e_zmp[i]))) if e_zmp[i] else float("nan"),
+            float(np.sqrt(np.mean(e_com[i]))),
+            float(energy[i] / max(dist[i], 1e-3)),
+            int(pushes[i]),
+        )
+        for i in range(N)
+    ]
 
 
 def evaluate(
@@ -109,31 +127,49 @@ def evaluate(
     conditions: tuple[str, ...] = ("nominal", "pushes", "floor"),
     env_kwargs: dict | None = None,
     progress=None,
+    batch: int = 50,
 ) -> list[EpisodeResult]:
-    """Every controller (name → ``zero`` | ``scripted`` | checkpoint path) on every condition."""
+    """Every controller (name → ``zero`` | ``scripted`` | ``scripted:GAINS`` | checkpoint path) on
+    every condition. Episodes run ``batch`` at a time in the native vector env; the ``floor``
+    condition, whose floor differs per episode, one at a time. The scripted and zero-residual
+    numbers are those of one episode at a time, bit for bit; a PPO policy's differ in the 8th
+    digit (torch's batched matrix products), and are bit for bit the same for the same batch."""
     from agents.cli import make_policy
+    from rh1_env.vector_env import Rh1WalkVectorEnv
 
+    if batch < 1:
+        raise ValueError(f"batch must be ≥ 1, got {batch}")
     pushes = PUSHES if pushes is None else pushes
     floor = FLOOR if floor is None else floor
-    out = []
+    out: list[EpisodeResult] = []
+    total = len(conditions) * len(controllers) * episodes
     for cond in conditions:
         kw = dict(env_kwargs or {})
         if cond == "pushes":
             kw.update(pushes)
-        env = gym.make("Rh1Walk-v0", **kw)
-        nominal_floor = {k: getattr(env.unwrapped.core.sim.floor, k) for k in floor}
+        env = gym.make("Rh1Walk-v0", **kw)  # for the policies' spaces and config
+        seeds = [seed + e for e in range(episodes)]
+        if cond == "floor":
+            chunks = [[s] for s in seeds]
+        else:
+            chunks = [seeds[i : i + batch] for i in range(0, episodes, batch)]
+        venvs = {n: Rh1WalkVectorEnv(n, **kw) for n in sorted({len(c) for c in chunks})}
+        nominal_floor = {k: getattr(venvs[1 if cond == "floor" else len(chunks[0])].core.sim.floor, k) for k in floor}
         for name, spec in controllers.items():
             policy = make_policy(spec, env, seed)
-            for e in range(episodes):
-                s = seed + e
+            for chunk in chunks:
+                venv = venvs[len(chunk)]
                 fl = nominal_floor
                 if cond == "floor":  # drawn from the seed alone: the same floor for every controller
-                    g = np.random.default_rng([s, 7])
+                    g = np.random.default_rng([chunk[0], 7])
                     fl = {k: float(g.uniform(lo, hi)) for k, (lo, hi) in floor.items()}
-                out.append(run_episode(env, policy, s, name, cond, fl))
+                venv.core.sim.set_floor(**fl)
+                out.extend(run_episodes(venv, policy, chunk, name, cond))
                 if progress is not None:
-                    progress(len(out), len(conditions) * len(controllers) * episodes)
+                    progress(len(out), total)
         env.close()
+        for v in venvs.values():
+            v.close()
     return out
 
 
@@ -248,6 +284,13 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
         "--out", type=Path, default=Path("runs/eval"), help="folder for results.csv/json (default runs/eval)"
     )
     ap.add_argument("--curve", type=Path, default=None, help="a training run folder: draw its learning curve too")
+    ap.add_argument(
+        "--batch",
+        type=int,
+        default=50,
+        help="episodes played at once in the native vector env (default 50); the scripted and zero-residual "
+        "numbers do not depend on it, a PPO policy's differ in the 8th digit (torch's batched products)",
+    )
 
 
 def run_from_args(args: argparse.Namespace) -> int:
@@ -274,6 +317,7 @@ def run_from_args(args: argparse.Namespace) -> int:
         floor={k: tuple(getattr(args, f"floor_{k}")) for k in FLOOR},
         conditions=tuple(args.conditions),
         progress=Progress("evaluating"),
+        batch=args.batch,
     )
     rows = summarize(results)
     print(table(rows))

@@ -131,15 +131,42 @@ def test_scripted_base_is_added_to_the_policy(tmp_path) -> None:
 
 
 def test_the_shipped_checkpoint_walks_on_the_scripted_base() -> None:
-    from agents.evaluate import PRETRAINED, run_episode
+    from agents.evaluate import PRETRAINED
 
     env = gym.make("Rh1Walk-v0")
     pol = make_policy(str(PRETRAINED), env)
     assert pol.base is not None and pol.gain == pytest.approx(0.1) and pol.norm is not None
     assert pol.shift_gain == pytest.approx(0.03) and pol.model.action_space.shape == (23,)
-    a = run_episode(env, pol, 0, "ppo", "nominal")
-    b = run_episode(env, pol, 0, "ppo", "nominal")
+    a, b = (evaluate({"ppo": str(PRETRAINED)}, episodes=1, conditions=("nominal",))[0] for _ in range(2))
     assert not a.fell and a.steps == b.steps and a.ret == b.ret
+
+
+def test_batched_evaluation_gives_the_single_env_numbers() -> None:
+    """Episodes played 3 at a time in the vector env, one at a time, and in a plain Gymnasium loop
+    on the single env (return, steps, fall, distance, pushes) agree exactly."""
+    from agents.evaluate import PUSHES
+    from agents.scripted import ScriptedPolicy
+
+    kw = dict(episodes=3, seed=11, conditions=("pushes",))
+    batched = evaluate({"s": "scripted"}, batch=3, **kw)
+    single = evaluate({"s": "scripted"}, batch=1, **kw)
+    assert [r.__dict__ for r in batched] == [r.__dict__ for r in single]
+    env = gym.make("Rh1Walk-v0", **PUSHES)
+    pol = ScriptedPolicy(env)
+    sim = env.unwrapped.core.sim
+    for r in batched:
+        obs, _ = env.reset(seed=r.seed)
+        pol.reset()
+        q0, ret, n = sim.q[0, :2].copy(), 0.0, 0
+        while True:
+            obs, rew, term, trunc, info = env.step(pol(obs))
+            ret, n = ret + rew, n + 1
+            if term or trunc:
+                break
+        assert (r.ret, r.steps, r.fell, r.pushes) == (ret, n, bool(term), int(info["pushes"]))
+        assert r.distance == float(np.linalg.norm(sim.q[0, :2] - q0))
+    with pytest.raises(ValueError, match="batch"):
+        evaluate({"s": "scripted"}, batch=0, **kw)
 
 
 def test_shift_residual_enters_the_stabiliser_filter() -> None:
