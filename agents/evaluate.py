@@ -230,6 +230,27 @@ def write(results: list[EpisodeResult], rows: list[dict], out: str | Path) -> Pa
     return out
 
 
+def ppo_label(path: Path, taken: dict | set = ()) -> str:
+    """A table label (≤ 22 characters) for a checkpoint: ``PPO pretrained``, ``PPO <run>/<model>``,
+    or ``PPO <run> 1.50M`` for a ``CheckpointCallback`` file; made unique against ``taken``."""
+    import re
+
+    path = Path(path)
+    m = re.fullmatch(r"rl_model_(\d+)_steps", path.stem)
+    if path.resolve() == PRETRAINED.resolve():
+        label = "PPO pretrained"
+    elif m:
+        steps = f" {int(m.group(1)) / 1e6:.2f}M"
+        label = f"PPO {path.parent.parent.name[: 18 - len(steps)]}{steps}"
+    else:
+        label = f"PPO {path.parent.name}/{path.stem}"[:22]
+    out, k = label, 2
+    while out in taken:
+        out = f"{label[: 22 - len(str(k)) - 1]}#{k}"
+        k += 1
+    return out
+
+
 def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument(
         "--ppo",
@@ -306,7 +327,7 @@ def run_from_args(args: argparse.Namespace) -> int:
         print(f"scripted gains {i + 1}: {spec}")
     ppo = ([PRETRAINED] if PRETRAINED.exists() else []) if args.ppo is None else args.ppo
     for p in ppo:
-        controllers[("PPO pretrained" if p == PRETRAINED else f"PPO {p.parent.name}/{p.stem}")[:22]] = str(p)
+        controllers[ppo_label(p, controllers)] = str(p)
     if not controllers:
         raise SystemExit("nothing to evaluate: give --ppo or drop --no-baselines")
     results = evaluate(

@@ -28,11 +28,15 @@ KEYS = {"seed", "total_timesteps", "n_envs", "base", "policy_gain", "shift_gain"
 BASES = ("none", "scripted")
 
 
-def load_config(path: str | Path | None = None) -> dict:
-    """A PPO run's YAML (``configs/ppo/*.yaml``), checked; errors name the field."""
-    path = DEFAULT_CONFIG if path is None else Path(path)
-    with open(path) as fh:
-        cfg = yaml.safe_load(fh)
+def load_config(path: str | Path | dict | None = None) -> dict:
+    """A PPO run's YAML (``configs/ppo/*.yaml``) or the same as a dict, checked, with the defaults
+    filled in; errors name the field."""
+    if isinstance(path, dict):
+        cfg, path = copy.deepcopy(path), "config"
+    else:
+        path = DEFAULT_CONFIG if path is None else Path(path)
+        with open(path) as fh:
+            cfg = yaml.safe_load(fh)
     if not isinstance(cfg, dict):
         raise ValueError(f"{path}: a PPO config must be a mapping")
     unknown = set(cfg) - KEYS
@@ -66,10 +70,18 @@ def load_config(path: str | Path | None = None) -> dict:
         "env": {},
         "ppo": {},
         "vecnormalize": {},
-        "eval": {"freq": 100_000, "episodes": 5},
         "checkpoint_freq": 500_000,
         **cfg,
     }
+    ev = {"freq": 100_000, "episodes": 5, "n_envs": 1}
+    unknown = set(cfg.get("eval", {})) - set(ev)
+    if unknown:
+        raise ValueError(f"{path}: unknown eval field(s) {sorted(unknown)}; known: {sorted(ev)}")
+    ev.update(cfg.get("eval", {}))
+    for key, val in ev.items():
+        if isinstance(val, bool) or not isinstance(val, int) or val < 1:
+            raise ValueError(f"{path}: eval.{key} must be a positive integer, got {val!r}")
+    out["eval"] = ev
     return out
 
 
@@ -184,7 +196,7 @@ def train(
     from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecNormalize
 
-    cfg = copy.deepcopy(config) if isinstance(config, dict) else load_config(config)
+    cfg = load_config(config)
     if timesteps is not None:
         cfg["total_timesteps"] = int(timesteps)
     if seed is not None:
@@ -196,7 +208,7 @@ def train(
         yaml.safe_dump(cfg, fh, sort_keys=False)
     n, s = int(cfg["n_envs"]), int(cfg["seed"])
     venv = make_vec_env(cfg, n, s)
-    eval_env = make_vec_env(cfg, 1, s + 10_000, training=False)
+    eval_env = make_vec_env(cfg, int(cfg["eval"]["n_envs"]), s + 10_000, training=False)
     tb = str(run / "tb") if importlib.util.find_spec("tensorboard") else None
     if resume is not None:
         stats = vecnormalize_path(resume)

@@ -23,7 +23,7 @@ TINY = {
     "env": {"push_impulse": [2.0, 4.0], "push_interval": [1.0, 2.0]},
     "ppo": {"n_steps": 64, "batch_size": 128, "n_epochs": 2, "policy_kwargs": {"net_arch": [16, 16]}},
     "vecnormalize": {"norm_obs": True, "norm_reward": True},
-    "eval": {"freq": 512, "episodes": 1},
+    "eval": {"freq": 512, "episodes": 2, "n_envs": 2},
     "checkpoint_freq": 512,
 }
 
@@ -48,6 +48,8 @@ def test_smoke_run_trains_saves_reloads_and_evaluates(run) -> None:
     ckpts = sorted((run / "checkpoints").glob("rl_model_*_steps.zip"))
     assert ckpts and vecnormalize_path(ckpts[0]).exists()
     assert load_config(run / "config.yaml")["n_envs"] == 4
+    log = np.load(run / "evaluations.npz")  # the EvalCallback's episodes, on a batched env of 2
+    assert log["results"].shape[1] == 2 and np.all(log["ep_lengths"] > 0)
     assert learning_curve(run).stat().st_size > 10_000
     res = evaluate({"ppo": str(run / "final_model.zip"), "zero": "zero"}, episodes=1, conditions=("nominal",))
     rows = summarize(res)
@@ -97,6 +99,12 @@ def test_bad_config_fields_are_named(tmp_path) -> None:
         load_config(p)
     p.write_text("base: scripted\nshift_gain: 0.5\n")
     with pytest.raises(ValueError, match="shift_gain must be in"):
+        load_config(p)
+    p.write_text("eval: {episodes: 0}\n")
+    with pytest.raises(ValueError, match=r"eval\.episodes"):
+        load_config(p)
+    p.write_text("eval: {seeds: 3}\n")
+    with pytest.raises(ValueError, match="unknown eval field"):
         load_config(p)
     p.write_text("base: scripted\npolicy_gain: 0\n")  # no joint residuals and no shift: no output
     with pytest.raises(ValueError, match="policy_gain 0 needs shift_gain"):
@@ -231,3 +239,20 @@ def test_scripted_gains_spec() -> None:
     env = gym.make("Rh1Walk-v0")
     pol = make_policy("scripted:k_com=0.4,k_zmp=0.4,leak=8", env)
     assert pol.gains == g
+
+
+def test_checkpoint_labels_are_short_and_unique() -> None:
+    from pathlib import Path
+
+    from agents.evaluate import PRETRAINED, ppo_label
+
+    taken: dict = {}
+    for f in (
+        "runs/residual/checkpoints/rl_model_499968_steps.zip",
+        "runs/residual/checkpoints/rl_model_999936_steps.zip",
+        "runs/a_very_long_run_name_indeed/best_model.zip",
+        "runs/a_very_long_run_name_indeed/best_model_2.zip",
+    ):
+        taken[ppo_label(Path(f), taken)] = f
+    assert list(taken) == ["PPO residual 0.50M", "PPO residual 1.00M", "PPO a_very_long_run_na", "PPO a_very_long_run_#2"]
+    assert ppo_label(PRETRAINED) == "PPO pretrained"

@@ -33,7 +33,8 @@ vecnormalize:
   norm_reward: true
   clip_obs: 10.0
   gamma: 0.99
+checkpoint_freq: 500000
 eval:
   freq: 100000
-  episodes: 8
-checkpoint_freq: 500000
+  episodes: 64
+  n_envs: 32

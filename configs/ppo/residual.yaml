@@ -5,7 +5,7 @@
 # pushes on the pelvis so that it learns to recover from them. agents/pretrained/residual_ppo.zip
 # is this run's final model (docs/baselines.md).
 seed: 5
-total_timesteps: 3000000        # 7 min on a 2-core CPU
+total_timesteps: 3000000        # 7 min on a 2-core CPU (412 s)
 n_envs: 64                      # robots in the native batched env (one compiled call per step)
 base: scripted                  # none | scripted: added to the policy's action (agents.scripted.ScriptedPolicy)
 policy_gain: 0.1                # joint residual: action = scripted + 0.1 × policy[:21] (0.2 fell on flat floor)
@@ -35,7 +35,8 @@ vecnormalize:
   norm_reward: true
   clip_obs: 10.0
   gamma: 0.99
-eval:                           # EvalCallback: seeded single-env episodes under the same pushes
+eval:                           # EvalCallback: seeded episodes under the same pushes
   freq: 100000                  # env steps (all robots together)
-  episodes: 8
+  episodes: 64                  # fewer cannot rank these policies (one fall in 8 is 12 %)
+  n_envs: 32                    # robots of the evaluation's native batched env
 checkpoint_freq: 500000
