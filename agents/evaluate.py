@@ -207,7 +207,7 @@ def table(rows: list[dict]) -> str:
     for r in rows:
         lines.append(
             f"{r['condition']:<9} {r['controller']:<22} {r['return']:>8.0f} ± {r['return_std']:<4.0f} "
-            f"{100 * r['fall_rate']:>5.0f}% {r['distance_m']:>7.2f} {r['speed_m_s']:>6.3f} "
+            f"{100 * r['fall_rate']:>5.1f}% {r['distance_m']:>7.2f} {r['speed_m_s']:>6.3f} "
             f"{100 * r['zmp_in_polygon']:>8.1f}% {r['zmp_rms_cm']:>7.2f} {r['com_rms_cm']:>7.2f} "
             f"{r['energy_J_per_m']:>7.0f}"
         )

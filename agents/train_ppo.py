@@ -265,7 +265,9 @@ def train(
 
 
 def learning_curve(run: str | Path, out: str | Path | None = None) -> Path:
-    """PNG of the EvalCallback log (``evaluations.npz``): mean ± std return against env steps."""
+    """PNG of the EvalCallback log (``evaluations.npz``) against env steps: the mean return with its
+    standard error, and the share of episodes that ended before the log's longest one (the falls,
+    when every reference gait has the same length, as with the default ``gait.n_steps``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -273,15 +275,20 @@ def learning_curve(run: str | Path, out: str | Path | None = None) -> Path:
 
     run = Path(run)
     log = np.load(run / "evaluations.npz")
-    steps, res = log["timesteps"], log["results"]
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    m, sd = res.mean(axis=1), res.std(axis=1)
-    ax.plot(steps, m, color="tab:blue", label="PPO (deterministic), evaluation episodes")
-    ax.fill_between(steps, m - sd, m + sd, color="tab:blue", alpha=0.2)
-    ax.set_xlabel("environment steps")
+    steps, res, lengths = log["timesteps"], log["results"], log["ep_lengths"]
+    n = res.shape[1]
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(7, 5), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    m, se = res.mean(axis=1), res.std(axis=1) / np.sqrt(n)
+    ax.plot(steps, m, color="tab:blue", label=f"PPO (deterministic), mean of {n} evaluation episodes")
+    ax.fill_between(steps, m - se, m + se, color="tab:blue", alpha=0.2, label="± standard error")
     ax.set_ylabel("episode return")
     ax.set_title(f"Learning curve: {run.name}")
     ax.legend(fontsize=8)
+    short = 100.0 * (lengths < lengths.max()).mean(axis=1)
+    ax2.plot(steps, short, color="tab:red", marker="o", ms=3)
+    ax2.set_ylabel("episodes cut short %")
+    ax2.set_xlabel("environment steps")
+    ax2.set_ylim(bottom=0)
     fig.tight_layout()
     out = run / "learning_curve.png" if out is None else Path(out)
     fig.savefig(out, dpi=120)
