@@ -83,31 +83,23 @@ def test_a_checkpoint_for_other_observations_fails_clearly(tmp_path) -> None:
         make_policy(str(tmp_path / "pendulum.zip"), env)
 
 
-def test_bad_config_fields_are_named(tmp_path) -> None:
+BAD_CONFIGS = [
+    ("n_envs: -3\n", "n_envs"),
+    ("learning_rate: 0.1\n", "learning_rate"),
+    ("base: oracle\n", "base"),
+    ("shift_gain: 0.02\n", "shift_gain needs base: scripted"),  # it feeds the scripted stabiliser
+    ("base: scripted\nshift_gain: 0.5\n", "shift_gain must be in"),
+    ("eval: {episodes: 0}\n", r"eval\.episodes"),
+    ("eval: {seeds: 3}\n", "unknown eval field"),
+    ("base: scripted\npolicy_gain: 0\n", "policy_gain 0 needs shift_gain"),  # no output at all
+]
+
+
+@pytest.mark.parametrize(("text", "match"), BAD_CONFIGS)
+def test_bad_config_fields_are_named(tmp_path, text, match) -> None:
     p = tmp_path / "bad.yaml"
-    p.write_text("n_envs: -3\n")
-    with pytest.raises(ValueError, match="n_envs"):
-        load_config(p)
-    p.write_text("learning_rate: 0.1\n")
-    with pytest.raises(ValueError, match="learning_rate"):
-        load_config(p)
-    p.write_text("base: oracle\n")
-    with pytest.raises(ValueError, match="base"):
-        load_config(p)
-    p.write_text("shift_gain: 0.02\n")  # the pelvis-shift channel feeds the scripted stabiliser
-    with pytest.raises(ValueError, match="shift_gain needs base: scripted"):
-        load_config(p)
-    p.write_text("base: scripted\nshift_gain: 0.5\n")
-    with pytest.raises(ValueError, match="shift_gain must be in"):
-        load_config(p)
-    p.write_text("eval: {episodes: 0}\n")
-    with pytest.raises(ValueError, match=r"eval\.episodes"):
-        load_config(p)
-    p.write_text("eval: {seeds: 3}\n")
-    with pytest.raises(ValueError, match="unknown eval field"):
-        load_config(p)
-    p.write_text("base: scripted\npolicy_gain: 0\n")  # no joint residuals and no shift: no output
-    with pytest.raises(ValueError, match="policy_gain 0 needs shift_gain"):
+    p.write_text(text)
+    with pytest.raises(ValueError, match=match):
         load_config(p)
 
 
@@ -254,5 +246,6 @@ def test_checkpoint_labels_are_short_and_unique() -> None:
         "runs/a_very_long_run_name_indeed/best_model_2.zip",
     ):
         taken[ppo_label(Path(f), taken)] = f
-    assert list(taken) == ["PPO residual 0.50M", "PPO residual 1.00M", "PPO a_very_long_run_na", "PPO a_very_long_run_#2"]
+    want = ["PPO residual 0.50M", "PPO residual 1.00M", "PPO a_very_long_run_na", "PPO a_very_long_run_#2"]
+    assert list(taken) == want
     assert ppo_label(PRETRAINED) == "PPO pretrained"
