@@ -92,13 +92,13 @@ def _wait() -> None:  # pragma: no cover - interactive
 
 
 def scripted_gains(spec: str):
-    """``"k_com=0.4,k_zmp=0.4,leak=8"`` → ScriptedPolicy's :class:`ScriptedGains` with those fields
+    """``"k_com=0.4,k_zmp=0.4,leak=8"`` → ScriptedPolicy's default :class:`ScriptedGains` with those fields
     changed; a bad field or value raises ``ValueError`` naming it."""
     from dataclasses import fields, replace
 
-    from agents.scripted import ScriptedGains
+    from agents.scripted import ScriptedPolicy
 
-    base = ScriptedGains(leak=10.0)  # ScriptedPolicy's default (its 50 Hz filter)
+    base = ScriptedPolicy.default_gains()
     known = {f.name: f.type for f in fields(base)}
     changes = {}
     for item in filter(None, (x.strip() for x in spec.split(","))):

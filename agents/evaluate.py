@@ -154,7 +154,7 @@ def evaluate(
         else:
             chunks = [seeds[i : i + batch] for i in range(0, episodes, batch)]
         venvs = {n: Rh1WalkVectorEnv(n, **kw) for n in sorted({len(c) for c in chunks})}
-        nominal_floor = {k: getattr(venvs[1 if cond == "floor" else len(chunks[0])].core.sim.floor, k) for k in floor}
+        nominal_floor = {k: getattr(next(iter(venvs.values())).core.sim.floor, k) for k in floor}  # one config
         for name, spec in controllers.items():
             policy = make_policy(spec, env, seed)
             for chunk in chunks:
@@ -315,12 +315,10 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def run_from_args(args: argparse.Namespace) -> int:
-    from agents.cli import Progress
+    from agents.cli import Progress, scripted_gains
     from agents.train_ppo import learning_curve
 
     controllers = {} if args.no_baselines else {"scripted ZMP": "scripted", "zero residual": "zero"}
-    from agents.cli import scripted_gains
-
     for i, spec in enumerate(args.scripted_gains):
         scripted_gains(spec)  # a bad field fails here, before any episode
         controllers[f"scripted gains {i + 1}"] = f"scripted:{spec}"

@@ -227,6 +227,13 @@ class ScriptedPolicy:
     filter (all rows, or the rows given), as after an episode's reset.
     """
 
+    @staticmethod
+    def default_gains() -> ScriptedGains:
+        """The controller's gains with the filter at half its bandwidth (leak 10/s): at the env's
+        50 Hz the filter runs 4× slower than the controller's 5 ms, and half the bandwidth keeps
+        the loop as damped (12 seeded episodes: no falls; 20/s: one fall)."""
+        return ScriptedGains(leak=10.0)
+
     def __init__(self, env, gains: ScriptedGains | None = None) -> None:
         core = env.unwrapped.core if hasattr(env, "unwrapped") and hasattr(env.unwrapped, "core") else env.core
         cfg = core.config
@@ -234,9 +241,7 @@ class ScriptedPolicy:
             raise ValueError(f"ScriptedPolicy needs action_mode='residual', got {cfg.action_mode!r}")
         from rh1_env.core import observation_structure
 
-        # At the env's 50 Hz the filter runs 4× slower than the controller's 5 ms: half its bandwidth
-        # (leak 10/s) keeps the loop as damped (12 seeded episodes: no falls; 20/s: one fall).
-        self.gains = ScriptedGains(leak=10.0) if gains is None else gains
+        self.gains = self.default_gains() if gains is None else gains
         self.model = m = core.model
         self.scale = float(cfg.residual_scale)
         self.dt = float(core.control_dt)
