@@ -33,3 +33,20 @@ foot_width: 0.13            # m, along the foot's y
 x0: 0.0                     # m
 y0: 0.0                     # m
 yaw0: 0.0                   # rad
+
+# Kinematic limits: what the legs reach at com_height 0.66 m and the timing above, measured through
+# generate_reference (docs/gait.md, "Kinematic limits"): the largest value whose IK residuals stay
+# ≤ 1 mm / 1 mrad, with every leg joint ≥ 0.02 rad inside its URDF limit and the reference's leg joint
+# speeds within the URDF velocity limits (4 rad/s), at t_single 0.7 s and at min_t_single 0.5 s.
+# GaitParams rejects a gait beyond them; GaitParams.check_step(...) checks one commanded step.
+max_step_length: 0.21       # m, |step_length| forward or backward, and |step_length| + step_width/2·|turn_per_step|
+                            # (the outer foot in a turn); binding: the rear ankle pitch (−0.8 rad), 0.020 rad left at
+                            # 0.21 m; at 0.25 m it sits on its limit, at 0.26 m the IK misses the sole tilt by 2.5 mrad
+max_side_step: 0.22         # m, lateral advance of the mid-path in one step (leading foot lands step_width + side_step
+                            # from the other); binding: the joint speeds at t_single 0.5 s (97 % of 4 rad/s at 0.22 m);
+                            # the leg reach alone goes to 0.28 m (ankle roll)
+max_turn_per_step: 0.35     # rad (20°), |turn_per_step| (≤ π/4): the legs reach π/4, but turning in place the toes of
+                            # the landed feet overlap from 0.36 rad at step_width 0.17 m (0.45 rad at 0.18 m)
+min_t_single: 0.5           # s, shortest single support a planner may use for speed (dt ≤ min_t_single ≤ t_single):
+                            # a max_step_length step at 0.5 s keeps the leg joint speeds at 95 % of the URDF limit
+                            # (105 % at 0.45 s); top speed 0.21 / (0.5 + 0.15) = 0.32 m/s (0.25 m/s at t_single 0.7)

@@ -78,6 +78,13 @@ class GaitParams:
     ``n_steps`` steps plus one closing step, then ``t_end`` standstill.
     ``com_height`` is the cart-table height z_c, ``dt`` the sample time of every trajectory
     and ``preview_time`` the preview horizon of the controller.
+
+    Kinematic limits (measured at the default ``com_height`` and timing, ``docs/gait.md``, "Kinematic
+    limits"): ``max_step_length`` bounds |``step_length``| forward or backward (and the outer foot's
+    advance in a turn, |step_length| + step_width/2·|turn_per_step|), ``max_side_step`` the lateral
+    advance of the mid-path in one step (the leading foot lands step_width + side_step from the other),
+    ``max_turn_per_step`` (≤ π/4) bounds |``turn_per_step``|, ``min_t_single`` is the shortest single
+    support a planner may use (≥ dt, ≤ t_single). :meth:`check_step` checks one commanded step.
     """
 
     n_steps: int = 20
@@ -99,6 +106,10 @@ class GaitParams:
     x0: float = 0.0
     y0: float = 0.0
     yaw0: float = 0.0
+    max_step_length: float = 0.21
+    max_side_step: float = 0.22
+    max_turn_per_step: float = 0.35
+    min_t_single: float = 0.5
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -127,12 +138,80 @@ class GaitParams:
             raise GaitConfigError(
                 f"gait.turn_per_step must be within ±{MAX_TURN_PER_STEP:.4f} rad (45°), got {self.turn_per_step:g}"
             )
+        for name in ("max_step_length", "max_side_step", "max_turn_per_step", "min_t_single"):
+            if getattr(self, name) <= 0.0:
+                raise GaitConfigError(f"gait.{name} must be > 0, got {getattr(self, name):g}")
+        if self.max_turn_per_step > MAX_TURN_PER_STEP:
+            raise GaitConfigError(
+                f"gait.max_turn_per_step must be <= π/4 = {MAX_TURN_PER_STEP:.4f} rad (45°), "
+                f"got {self.max_turn_per_step:g}"
+            )
         if self.dt > min(self.t_single, self.t_double):
             raise GaitConfigError(
                 f"gait.dt must be <= min(t_single, t_double) = {min(self.t_single, self.t_double):g}, got {self.dt:g}"
             )
         if self.preview_time < self.dt:
             raise GaitConfigError(f"gait.preview_time must be >= dt ({self.dt:g}), got {self.preview_time:g}")
+        if self.min_t_single < self.dt:
+            raise GaitConfigError(f"gait.min_t_single must be >= dt ({self.dt:g}), got {self.min_t_single:g}")
+        self.check_step(self.step_length, 0.0, self.turn_per_step)
+
+    def check_step(
+        self,
+        step_length: float,
+        side_step: float = 0.0,
+        turn: float = 0.0,
+        t_single: float | None = None,
+        swing: str | None = None,
+    ) -> None:
+        """Raise :class:`GaitConfigError` if one step is beyond the kinematic limits of these params.
+
+        ``step_length`` (m, ± forward/backward) and ``side_step`` (m, ± left/right) are the advance of the
+        mid-path in the step, in the heading frame; ``turn`` (rad) its heading change; ``t_single`` (s) its
+        single support (default ``self.t_single``); ``swing`` ("left"/"right", optional) the foot that moves,
+        which lands step_width + |side_step| from the other when it leads the side step and step_width −
+        |side_step| when it trails (then checked against foot_width); the step_width is ``self.step_width``.
+        The message starts with ``gait.<field>`` and names the limit and its value. For an online planner
+        (v1): call it on each commanded step before placing it.
+        """
+        L, S, d = float(step_length), float(side_step), float(turn)
+        ts = self.t_single if t_single is None else float(t_single)
+        reach = f"what the legs reach at com_height {self.com_height:g} m, docs/gait.md 'Kinematic limits'"
+        for name, x in (("step_length", L), ("side_step", S), ("turn_per_step", d), ("t_single", ts)):
+            if not math.isfinite(x):
+                raise GaitConfigError(f"gait.{name} must be finite, got {x!r}")
+        if abs(L) > self.max_step_length:
+            raise GaitConfigError(
+                f"gait.step_length = {L:g} m is beyond gait.max_step_length = {self.max_step_length:g} m ({reach})"
+            )
+        if abs(d) > self.max_turn_per_step:
+            raise GaitConfigError(
+                f"gait.turn_per_step = {d:g} rad is beyond gait.max_turn_per_step = {self.max_turn_per_step:g} rad "
+                f"({reach}; wider turns make the feet overlap)"
+            )
+        outer = abs(L) + 0.5 * self.step_width * abs(d)
+        if outer > self.max_step_length + 1e-12:
+            raise GaitConfigError(
+                f"gait.step_length = {L:g} m with gait.turn_per_step = {d:g} rad moves the outer foot "
+                f"|step_length| + step_width/2·|turn_per_step| = {outer:.4g} m, beyond gait.max_step_length = "
+                f"{self.max_step_length:g} m ({reach})"
+            )
+        if abs(S) > self.max_side_step:
+            raise GaitConfigError(
+                f"gait.side_step = {S:g} m is beyond gait.max_side_step = {self.max_side_step:g} m ({reach})"
+            )
+        trailing = swing is not None and S != 0.0 and (_text(swing, "swing", SIDES) == "left") != (S > 0.0)
+        if trailing and self.step_width - abs(S) < self.foot_width:
+            raise GaitConfigError(
+                f"gait.side_step = {S:g} m lands the trailing foot step_width − |side_step| = "
+                f"{self.step_width - abs(S):.4g} m from the other, under gait.foot_width = {self.foot_width:g} m "
+                "(the feet overlap): alternate side steps of side_step and 0"
+            )
+        if ts < self.min_t_single - 1e-12:
+            raise GaitConfigError(
+                f"gait.t_single = {ts:g} s is shorter than gait.min_t_single = {self.min_t_single:g} s "
+                "(the legs' joint speeds exceed the URDF velocity limits; a slower leg may lower gait.min_t_single)"
+            )
 
     # -- construction -------------------------------------------------------------------------------------------
 
