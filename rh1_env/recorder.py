@@ -11,13 +11,15 @@ Entities (timeline ``sim_time``, a duration; static ones logged once):
 
 =======================================  ======================================================
 ``world/floor``                          the floor plate (static)
-``world/footprints``                     planned footprints (static, with a reference)
-``world/reference/zmp_path``             the reference ZMP path (static, with a reference)
+``world/footprints``                     planned footprints (static, with a reference; else the frames'
+                                         ``footsteps``, a row where the plan changed)
+``world/reference/zmp_path``             the reference ZMP path (static; from a reference, else the frames'
+                                         ``zmp_ref``)
 ``world/robot/{boxes,cylinders,spheres}`` the URDF's visual shapes, posed in the world every frame
                                          (sizes and colours static); ``world/robot/pelvis`` the base
 ``world/cog``, ``world/cog_trail``       the COG, and its last ``trail`` seconds (every 0.1 s)
 ``world/zmp``, ``world/zmp_ref``         measured ZMP (centre of pressure; frames with floor contact)
-                                         and the reference ZMP
+                                         and the reference ZMP (a reference's, else the frames' ``zmp_ref``)
 ``world/support_polygon``                convex hull of the loaded contact points (when it changes)
 ``world/forces/<foot frame>``            each foot's floor force at its centre of pressure (1 mm/N)
 ``world/forces/points``                  every contact point's force (``contact_points=True``)
@@ -25,7 +27,27 @@ Entities (timeline ``sim_time``, a duration; static ones logged once):
 ``plots/cog``                            COG x, y and their references
 ``plots/force``                          vertical reaction force per foot (paper Fig. 10)
 ``plots/reward``                         reward terms and their total (env episodes)
+``plots/velocity``                       commanded and measured vx, vy (m/s), ωz (rad/s), in pairs:
+                                         ``cmd vx`` (wide, lighter) then ``measured vx`` (thin), …
 =======================================  ======================================================
+
+Per-frame values (``record(sim, frame={...})``; ``EnvRecording`` takes them from the env's ``info``
+under the same keys; each optional, NaN gaps where a frame lacks one):
+
+=================  ==========  =========================================================================
+``command``        (3,)        commanded (vx m/s, vy m/s, ωz rad/s), robot heading frame
+``velocity``       (3,)        measured (vx, vy, ωz), same frame
+``zmp_ref``        (2,)        reference ZMP (world x, y): ``plots/zmp`` and ``world/zmp_ref`` when
+                               ``reference`` is None (a ``ReferenceGait``, when given, wins)
+``com_ref``        (3,)        reference COG (world): ``plots/cog``, likewise
+``footsteps``      (K, 4)      footholds planned so far, rows (x, y, yaw, side: 0 left, 1 right; world):
+                               ``world/footprints`` (foot rectangles, ``foot_size`` or GaitParams'),
+                               logged when the plan changes
+=================  ==========  =========================================================================
+
+The default blueprint puts the 3-D view (its camera 2.3 m from the robot, following
+``world/robot/pelvis``) beside the plots, with ``plots/velocity`` under the 3-D view when
+commands or velocities were recorded.
 
 Sinks: ``sink="file"`` (default; ``path``), ``"spawn"`` (a local viewer) or ``"serve"``
 (a gRPC server and the web viewer). Written against rerun-sdk 0.41.
@@ -53,6 +75,11 @@ COLORS = {
     "footprint": (150, 150, 150),
     "force": (240, 160, 20),
 }
+FRAME_KEYS = {"command": 3, "velocity": 3, "zmp_ref": 2, "com_ref": 3, "footsteps": 4}
+"""Per-frame values ``EpisodeRecorder.record(frame=...)`` takes (and ``EnvRecording`` reads from ``info``): their
+widths; ``footsteps`` is (K, 4), the others vectors."""
+VELOCITY_COLORS = [(31, 119, 180), (44, 160, 44), (214, 39, 40)]  # vx, vy, ωz: measured; commanded lighter
+EYE_OFFSET = np.array([1.25, -1.85, 0.45])  # the 3-D view's camera, from the point it looks at (m)
 PALETTE = [
     (31, 119, 180),
     (255, 127, 14),
@@ -65,6 +92,11 @@ PALETTE = [
     (188, 189, 34),
     (23, 190, 207),
 ]
+
+
+def _lighter(c: tuple, amount: float = 0.55) -> tuple:
+    """The colour c mixed with white (amount 0: c, 1: white)."""
+    return tuple(round(v + amount * (255 - v)) for v in c)
 
 
 def _rerun():
@@ -208,6 +240,7 @@ class EpisodeRecorder:
         contact_points: bool = False,
         trail: float = 2.0,
         force_scale: float = 1e-3,
+        foot_size: tuple[float, float] | None = None,
     ) -> None:
         if sink not in SINKS:
             raise ValueError(f"sink must be one of {SINKS}, got {sink!r}")
@@ -223,10 +256,13 @@ class EpisodeRecorder:
         self.contact_points = contact_points
         self.trail = float(trail)
         self.force_scale = float(force_scale)
+        self.foot_size = None if foot_size is None else (float(foot_size[0]), float(foot_size[1]))
         self._n = 0
         self._capacity = 1024
         self._t = np.zeros(0)
         self._rewards: dict[str, list] = {}
+        self._frames: dict[str, Array] = {}  # per-frame values (FRAME_KEYS but footsteps), NaN where absent
+        self._footsteps: list[tuple[int, Array]] = []  # (frame, (K, 4) footholds) where the plan changed
         self._batch = None
         self.url: str | None = None
 
@@ -234,8 +270,16 @@ class EpisodeRecorder:
         return self._n
 
     # -- buffering ----------------------------------------------------------------------
-    def record(self, sim, robot: int = 0, rewards: dict[str, float] | None = None) -> None:
-        """Buffer the current frame of ``sim`` (a Simulator, or robot ``robot`` of a BatchSimulator)."""
+    def record(
+        self, sim, robot: int = 0, rewards: dict[str, float] | None = None, frame: dict[str, Any] | None = None
+    ) -> None:
+        """Buffer the current frame of ``sim`` (a Simulator, or robot ``robot`` of a BatchSimulator).
+
+        ``rewards``: reward terms of this frame (``plots/reward``). ``frame``: any of the per-frame
+        values of :data:`FRAME_KEYS` (``command``, ``velocity``, ``zmp_ref``, ``com_ref``,
+        ``footsteps``; module doc); a wrong shape or an unknown key raises ``ValueError``.
+        """
+        values = self._check_frame(frame) if frame else {}
         batch = getattr(sim, "batch", sim)
         if batch is not self._batch:
             self._start(batch)
@@ -254,6 +298,33 @@ class EpisodeRecorder:
                 col = self._rewards.setdefault(key, [np.nan] * k)
                 col += [np.nan] * (k - len(col))
                 col.append(float(v))
+        for key, v in values.items():
+            if key == "footsteps":
+                if not self._footsteps or not np.array_equal(self._footsteps[-1][1], v):
+                    self._footsteps.append((k, v))
+                continue
+            if key not in self._frames:
+                self._frames[key] = np.full((self._t.shape[0], FRAME_KEYS[key]), np.nan)
+            self._frames[key][k] = v
+
+    @staticmethod
+    def _check_frame(frame: dict[str, Any]) -> dict[str, Array]:
+        out = {}
+        for key, v in frame.items():
+            if key not in FRAME_KEYS:
+                raise ValueError(f"record: unknown frame key {key!r} (known: {', '.join(FRAME_KEYS)})")
+            if v is None:
+                continue
+            a = np.array(v, dtype=np.float64)
+            d = FRAME_KEYS[key]
+            if key == "footsteps":
+                a = a.reshape(0, 4) if a.size == 0 else a
+                if a.ndim != 2 or a.shape[1] != 4:
+                    raise ValueError(f"record: frame['footsteps'] must have shape (K, 4), got {a.shape}")
+            elif a.shape != (d,):
+                raise ValueError(f"record: frame[{key!r}] must have shape ({d},), got {a.shape}")
+            out[key] = a
+        return out
 
     def reserve(self, frames: int) -> None:
         """Room for ``frames`` frames up front (the buffers otherwise double as they fill)."""
@@ -276,6 +347,8 @@ class EpisodeRecorder:
         for name in ("_t", "_q", "_meas", "_world", "_cf"):
             a = getattr(self, name)
             setattr(self, name, np.concatenate([a, np.zeros_like(a)]))
+        for key, a in self._frames.items():
+            self._frames[key] = np.concatenate([a, np.full_like(a, np.nan)])
 
     # -- writing --------------------------------------------------------------------------
     def _stream(self):
@@ -295,19 +368,53 @@ class EpisodeRecorder:
         return rr, rec
 
     def blueprint(self):
-        """The default layout: the 3-D scene beside the ZMP, COG, force and reward plots."""
+        """The default layout: the 3-D scene, framed on the robot and following its pelvis, beside the
+        ZMP, COG, force and reward plots; with commands recorded, their plot under the scene."""
         _, rrb = _rerun()
+        legend = rrb.PlotLegend(corner=rrb.Corner2D.LeftTop)
         plots = [
-            rrb.TimeSeriesView(name="ZMP (m)", origin="/plots/zmp"),
-            rrb.TimeSeriesView(name="COG (m)", origin="/plots/cog"),
-            rrb.TimeSeriesView(name="vertical reaction force (N)", origin="/plots/force"),
+            rrb.TimeSeriesView(name="ZMP (m)", origin="/plots/zmp", plot_legend=legend),
+            rrb.TimeSeriesView(name="COG (m)", origin="/plots/cog", plot_legend=legend),
+            rrb.TimeSeriesView(name="vertical reaction force (N)", origin="/plots/force", plot_legend=legend),
         ]
         if self._rewards:
-            plots.append(rrb.TimeSeriesView(name="reward terms", origin="/plots/reward"))
-        return rrb.Blueprint(
-            rrb.Horizontal(rrb.Spatial3DView(name="Rh-1", origin="/world"), rrb.Vertical(*plots), column_shares=[3, 2]),
-            collapse_panels=True,
+            plots.append(rrb.TimeSeriesView(name="reward terms", origin="/plots/reward", plot_legend=legend))
+        scene = rrb.Spatial3DView(name="Rh-1", origin="/world", eye_controls=self.eye())
+        if "command" in self._frames or "velocity" in self._frames:
+            velocity = rrb.TimeSeriesView(
+                name="commanded vs measured velocity (m/s, rad/s)", origin="/plots/velocity", plot_legend=legend
+            )
+            scene = rrb.Vertical(scene, velocity, row_shares=[3, 2])
+        return rrb.Blueprint(rrb.Horizontal(scene, rrb.Vertical(*plots), column_shares=[3, 2]), collapse_panels=True)
+
+    def eye(self):
+        """The 3-D view's camera: 2.3 m from the robot's first pelvis position, in front of it and to its
+        right, looking at its hips, and following ``world/robot/pelvis``."""
+        _, rrb = _rerun()
+        p = self._world[0, 0, 9:12].copy() if self._n else np.array([0.0, 0.0, 0.7])
+        target = p + np.array([0.0, 0.0, -0.15])
+        return rrb.EyeControls3D(
+            position=target + EYE_OFFSET,
+            look_target=target,
+            eye_up=[0.0, 0.0, 1.0],
+            tracking_entity="/world/robot/pelvis",
         )
+
+    def _foot_strips(self, steps: Array, h: float) -> list[Array]:
+        """Closed foot rectangles (5 points each, just above the floor) at footholds (x, y, yaw)."""
+        from rh1_env.gait.footsteps import foot_corners
+
+        if self.foot_size is not None:
+            length, width = self.foot_size
+        else:
+            from rh1_env.gait import GaitParams
+
+            p = self.reference.params if self.reference is not None else GaitParams()
+            length, width = p.foot_length, p.foot_width
+        return [
+            np.column_stack([foot_corners(x, y, yaw, length, width)[[0, 1, 2, 3, 0]], np.full(5, h + 1e-3)])
+            for x, y, yaw in steps
+        ]
 
     def close(self) -> Path | str | None:
         """Write the episode (static scene, then every entity as columns); returns the file or URL."""
@@ -325,12 +432,14 @@ class EpisodeRecorder:
         times = rr.TimeColumn("sim_time", duration=f["t"])
         h = batch.floor.height
 
-        def series(path: str, columns: list[tuple[str, Array, tuple]]) -> None:
+        def series(path: str, columns: list[tuple[str, Array, tuple]], widths: list[float] | None = None) -> None:
             """Several scalar series in one entity (a row per frame; NaN where a series has no value)."""
             rec.log(
                 path,
                 rr.SeriesLines(
-                    colors=[c for _, _, c in columns], names=[nm for nm, _, _ in columns], widths=[1.5] * len(columns)
+                    colors=[c for _, _, c in columns],
+                    names=[nm for nm, _, _ in columns],
+                    widths=widths or [1.5] * len(columns),
                 ),
                 static=True,
             )
@@ -351,26 +460,44 @@ class EpisodeRecorder:
             static=True,
         )
         ref = self.reference
+        frames = {k: v[:n] for k, v in self._frames.items()}
         if ref is not None:
-            from rh1_env.gait.footsteps import foot_corners
-
-            p = ref.params
-            strips = [
-                np.column_stack(
-                    [
-                        foot_corners(fs.x, fs.y, fs.yaw, p.foot_length, p.foot_width)[[0, 1, 2, 3, 0]],
-                        np.full(5, h + 1e-3),
-                    ]
-                )
-                for fs in ref.plan.footsteps
-            ]
+            steps = np.array([(fs.x, fs.y, fs.yaw) for fs in ref.plan.footsteps]).reshape(-1, 3)
             rec.log(
-                "world/footprints", rr.LineStrips3D(strips, colors=[COLORS["footprint"]], radii=[0.003]), static=True
+                "world/footprints",
+                rr.LineStrips3D(self._foot_strips(steps, h), colors=[COLORS["footprint"]], radii=[0.003]),
+                static=True,
             )
             rec.log(
                 "world/reference/zmp_path",
                 rr.LineStrips3D(
                     [np.column_stack([ref.zmp, np.full(len(ref.zmp), h + 2e-3)])],
+                    colors=[COLORS["zmp_ref"]],
+                    radii=[0.002],
+                ),
+                static=True,
+            )
+        elif self._footsteps:  # the footholds planned so far, a row each time the plan changed
+            rec.log(
+                "world/footprints",
+                rr.LineStrips3D.from_fields(colors=[COLORS["footprint"]], radii=[0.003]),
+                static=True,
+            )
+            rec.send_columns(
+                "world/footprints",
+                indexes=[rr.TimeColumn("sim_time", duration=f["t"][[k for k, _ in self._footsteps]])],
+                columns=rr.LineStrips3D.columns(
+                    strips=[s for _, v in self._footsteps for s in self._foot_strips(v[:, :3], h)]
+                ).partition([len(v) for _, v in self._footsteps]),
+            )
+        if ref is None and "zmp_ref" in frames:  # the reference ZMP path the frames carried, NaN gaps split it
+            zr = frames["zmp_ref"]
+            ok = np.isfinite(zr).all(axis=1)
+            runs = np.split(np.flatnonzero(ok), np.flatnonzero(np.diff(np.flatnonzero(ok)) > 1) + 1)
+            rec.log(
+                "world/reference/zmp_path",
+                rr.LineStrips3D(
+                    [np.column_stack([zr[r], np.full(len(r), h + 2e-3)]) for r in runs if len(r) > 1],
                     colors=[COLORS["zmp_ref"]],
                     radii=[0.002],
                 ),
@@ -449,6 +576,7 @@ class EpisodeRecorder:
         rec.log("world/cog", rr.Points3D.from_fields(colors=[COLORS["cog"]], radii=[0.02]), static=True)
         # the trail: the last `trail` seconds, a point every ≥ 20 ms, updated every ≥ 0.1 s
         dt = float(np.median(np.diff(f["t"]))) if n > 1 else 1.0
+        dt = dt if dt > 0.0 else 1.0  # frames at one instant (a reset frame recorded twice)
         every = max(1, round(0.02 / dt))
         span = max(1, round(self.trail / dt))
         rows = np.arange(0, n, max(every, round(0.1 / dt)))
@@ -529,8 +657,35 @@ class EpisodeRecorder:
                 ("COG x reference", ref.com[idx, 0], (20, 40, 120)),
                 ("COG y reference", ref.com[idx, 1], (70, 90, 160)),
             ]
+        else:  # per-frame references (an online gait): NaN where a frame had none
+            if "zmp_ref" in frames:
+                zr = frames["zmp_ref"]
+                ok = np.isfinite(zr).all(axis=1)
+                rec.send_columns(
+                    "world/zmp_ref",
+                    indexes=[rr.TimeColumn("sim_time", duration=f["t"][ok])],
+                    columns=rr.Points3D.columns(positions=np.column_stack([zr[ok], np.full(int(ok.sum()), h)])),
+                )
+                rec.log(
+                    "world/zmp_ref", rr.Points3D.from_fields(colors=[COLORS["zmp_ref"]], radii=[0.012]), static=True
+                )
+                zmp_cols += [
+                    ("ZMP x reference", zr[:, 0], COLORS["zmp_ref"]),
+                    ("ZMP y reference", zr[:, 1], (110, 110, 110)),
+                ]
+            if "com_ref" in frames:
+                cr = frames["com_ref"]
+                cog_cols += [("COG x reference", cr[:, 0], (20, 40, 120)), ("COG y reference", cr[:, 1], (70, 90, 160))]
         series("plots/zmp", zmp_cols)
         series("plots/cog", cog_cols)
+        if "command" in frames or "velocity" in frames:
+            nan = np.full((n, 3), np.nan)
+            cmd, vel = frames.get("command", nan), frames.get("velocity", nan)
+            cols = []
+            for j, (lab, unit) in enumerate((("vx", "m/s"), ("vy", "m/s"), ("ωz", "rad/s"))):
+                c = VELOCITY_COLORS[j]
+                cols += [(f"cmd {lab} ({unit})", cmd[:, j], _lighter(c)), (f"measured {lab} ({unit})", vel[:, j], c)]
+            series("plots/velocity", cols, widths=[4.0, 1.5] * 3)
         if self._rewards:
             series(
                 "plots/reward",
@@ -542,7 +697,7 @@ class EpisodeRecorder:
         rec.flush()
         if self.sink == "file":
             rec.disconnect()
-        self._n, self._rewards = 0, {}
+        self._n, self._rewards, self._frames, self._footsteps = 0, {}, {}, []
         return self.path if self.sink == "file" else self.url
 
 
@@ -579,22 +734,38 @@ class EnvRecording:
             self.written.append(self.recorder.close())
         self.recorder = None
 
-    def start(self, env) -> None:
-        """After a reset: a new episode, its first frame."""
+    def start(self, env, info: dict | None = None) -> None:
+        """After a reset: a new episode, its first frame (with the reset's ``info`` frame values, if given).
+
+        The env's ``reference`` (a ``ReferenceGait``) may be None or absent (an online gait: the
+        references then come per frame from ``info``)."""
         self.flush()
         self.episode += 1
         u = env.unwrapped
         path = self.path.format(episode=self.episode) if self.sink == "file" else None
         self.recorder = EpisodeRecorder(
-            path, sink=self.sink, reference=u.reference, recording_name=f"episode {self.episode}", **self.kwargs
+            path,
+            sink=self.sink,
+            reference=getattr(u, "reference", None),
+            recording_name=f"episode {self.episode}",
+            **self.kwargs,
         )
         self.recorder.reserve(u.spec.max_episode_steps + 1 if u.spec and u.spec.max_episode_steps else 2048)
-        self.recorder.record(u.core.sim, 0)
+        self.recorder.record(u.core.sim, 0, frame=self.frame(info))
 
     def step(self, env, reward: float, info: dict) -> None:
+        """After a step: its frame, reward terms (``info["reward_<term>"]``, and the total) and frame values."""
         rewards = {k[len("reward_") :]: v for k, v in info.items() if k.startswith("reward_")}
         rewards["total"] = reward
-        self.recorder.record(env.unwrapped.core.sim, 0, rewards)
+        self.recorder.record(env.unwrapped.core.sim, 0, rewards, frame=self.frame(info))
+
+    @staticmethod
+    def frame(info: dict | None) -> dict[str, Any] | None:
+        """The :data:`FRAME_KEYS` values an env's ``info`` carries (None if none)."""
+        if not info:
+            return None
+        out = {k: info[k] for k in FRAME_KEYS if info.get(k) is not None}
+        return out or None
 
 
 class RerunRecorderWrapper(gym.Wrapper):
@@ -624,7 +795,7 @@ class RerunRecorderWrapper(gym.Wrapper):
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
-        self.recording.start(self.env)
+        self.recording.start(self.env, info)
         return obs, info
 
     def step(self, action):
