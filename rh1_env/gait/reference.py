@@ -16,7 +16,7 @@ import dynamics as dyn
 
 from .footsteps import FootstepPlan, plan_footsteps
 from .ik import solve_trajectory
-from .params import GaitParams
+from .params import GaitConfigError, GaitParams
 from .preview import CartTable, PreviewController
 
 Array = NDArray[np.float64]
@@ -168,7 +168,11 @@ class ReferenceGait:
 
 
 def generate_reference(
-    params: GaitParams | None = None, model: dyn.Model | None = None, multibody_passes: int = 1
+    params: GaitParams | None = None,
+    model: dyn.Model | None = None,
+    multibody_passes: int = 1,
+    *,
+    check_reach: bool = True,
 ) -> ReferenceGait:
     """The full pipeline for one gait (module doc).
 
@@ -176,10 +180,25 @@ def generate_reference(
     arms) drifts from the reference by ~1–3 cm. With ``multibody_passes`` = n > 0 the ZMP error
     of the whole-body motion, Δp = p_ref − p_multibody, is fed back through the preview
     controller n times (Kajita et al. 2003, §IV, the two-stage preview) and the IK re-solved.
+    With ``check_reach`` the solved pattern is checked (:func:`check_reachable`): a gait the legs
+    cannot reach raises :class:`GaitConfigError` instead of returning a clamped best effort.
     """
     params = GaitParams.from_yaml() if params is None else params
+    return reference_from_plan(plan_footsteps(params), model, multibody_passes, check_reach=check_reach)
+
+
+def reference_from_plan(
+    plan: FootstepPlan,
+    model: dyn.Model | None = None,
+    multibody_passes: int = 1,
+    *,
+    check_reach: bool = True,
+) -> ReferenceGait:
+    """:func:`generate_reference` from a footstep plan (ZMP reference and sole trajectories) already made,
+    e.g. one that :func:`plan_footsteps` cannot express (side steps); ``plan.params`` gives the timing,
+    ``com_height`` and preview horizon."""
+    params = plan.params
     model = dyn.rh1_model() if model is None else model
-    plan = plan_footsteps(params)
     controller = PreviewController(params.dt, params.com_height, preview_time=params.preview_time)
     cart = controller.run(plan.zmp_ref)
     T = len(plan.t)
@@ -197,7 +216,101 @@ def generate_reference(
         com[:, :2] += controller.run(dp - dp[0]).com  # starts at rest at 0: a pure correction
         ik = solve_trajectory(model, com, left, right, base_R, q_init=ik.q[0])
         v, a = configuration_rates(model, ik.q, params.dt)
-    return ReferenceGait(params, plan, cart, plan.t.copy(), ik.q, v, a, com, ik.residual)
+    ref = ReferenceGait(params, plan, cart, plan.t.copy(), ik.q, v, a, com, ik.residual)
+    if check_reach:
+        check_reachable(ref, model)
+    return ref
 
 
-__all__ = ["ReferenceGait", "configuration_rates", "generate_reference", "sole_transforms"]
+#: IK residual tolerances of :func:`check_reachable`: COG (m), sole position (m), sole rotation (rad), pelvis (rad).
+REACH_TOLERANCE = (1e-3, 1e-3, 1e-3, 1e-3)
+#: A leg joint within this of its URDF limit sits on the IK's clamp (which keeps 1e-3 rad inside).
+CLAMP_TOLERANCE = 2e-3
+_RESIDUALS = ("COG position", "sole position", "sole rotation", "pelvis rotation")
+
+
+def _leg_joints(model: dyn.Model) -> NDArray:
+    return np.array([("hip" in n or "knee" in n or "ankle" in n) for n in model.joint_names])
+
+
+def reach_report(ref: ReferenceGait, model: dyn.Model) -> str | None:
+    """Why the legs do not reach ``ref`` (the first offending sample, residual, joint), or None if they do.
+
+    Unreachable: an IK residual above :data:`REACH_TOLERANCE`, or a leg joint (hip, knee, ankle) on
+    the IK's clamp (within :data:`CLAMP_TOLERANCE` of its URDF limit): there the IK returned its best
+    effort, not the pattern asked for.
+    """
+    tol = np.asarray(REACH_TOLERANCE)
+    bad_res = ref.ik_residual > tol
+    leg = _leg_joints(model)
+    qj = ref.joint_positions
+    lo = qj[:, leg] - model.q_lower[leg] <= CLAMP_TOLERANCE
+    hi = model.q_upper[leg] - qj[:, leg] <= CLAMP_TOLERANCE
+    bad_k = np.flatnonzero(bad_res.any(axis=1) | lo.any(axis=1) | hi.any(axis=1))
+    if bad_k.size == 0:
+        return None
+    k = int(bad_k[0])
+    names = np.asarray(model.joint_names)[leg]
+    parts = [
+        f"{_RESIDUALS[i]} residual {ref.ik_residual[k, i] * 1e3:.3g} {'mm' if i < 2 else 'mrad'} "
+        f"(tolerance {tol[i] * 1e3:g})"
+        for i in np.flatnonzero(bad_res[k])
+    ]
+    clamped = [(n, "lower") for n in names[lo[k]]] + [(n, "upper") for n in names[hi[k]]]
+    parts += [f"{n} on its {side} limit" for n, side in clamped]
+    plan, p = ref.plan, ref.params
+    phase = ("double support", "left stance", "right stance")[int(plan.phase[k])]
+    where = f"at t = {ref.t[k]:.3f} s (sample {k}, step {int(plan.step_index[k])}, {phase}; {bad_k.size} samples)"
+    return f"{_suspect(p, plan, k, clamped)}: the IK misses its targets {where}: {', '.join(parts)}"
+
+
+def _suspect(p: GaitParams, plan: FootstepPlan, k: int, clamped: list[tuple[str, str]]) -> str:
+    """The gait field most likely responsible, with the limit that bounds it (the limits were measured
+    at the default com_height and step_width; a change of either is suspected first where it fits)."""
+    measured = GaitParams()
+    joints = " ".join(n for n, _ in clamped)
+    standing = int(plan.step_index[k]) == 0
+    if standing and p.com_height != measured.com_height:
+        low = p.com_height < measured.com_height
+        return (
+            f"gait.com_height = {p.com_height:g} m is {'below' if low else 'beyond'} what the legs reach standing "
+            f"(thigh + shank 0.60 m; the limits were measured at com_height {measured.com_height:g} m)"
+        )
+    if standing or "roll" in joints:
+        return (
+            f"gait.step_width = {p.step_width:g} m is beyond what the legs reach at com_height {p.com_height:g} m "
+            f"(there is no max_step_width; {measured.step_width:g} m is reached)"
+        )
+    if "yaw" in joints:
+        return (
+            f"gait.turn_per_step = {p.turn_per_step:g} rad is beyond what the legs reach; "
+            f"gait.max_turn_per_step = {p.max_turn_per_step:g} rad"
+        )
+    if p.com_height != measured.com_height:
+        return (
+            f"gait.com_height = {p.com_height:g} m: the legs do not reach gait.step_length = {p.step_length:g} m "
+            f"there (gait.max_step_length = {p.max_step_length:g} m holds at com_height {measured.com_height:g} m)"
+        )
+    return (
+        f"gait.step_length = {p.step_length:g} m is beyond what the legs reach; "
+        f"gait.max_step_length = {p.max_step_length:g} m"
+    )
+
+
+def check_reachable(ref: ReferenceGait, model: dyn.Model) -> None:
+    """Raise :class:`GaitConfigError` if the legs do not reach ``ref`` (:func:`reach_report`): a gait the
+    legs cannot reach must never become a silently clamped reference."""
+    report = reach_report(ref, model)
+    if report is not None:
+        raise GaitConfigError(report)
+
+
+__all__ = [
+    "ReferenceGait",
+    "check_reachable",
+    "configuration_rates",
+    "generate_reference",
+    "reach_report",
+    "reference_from_plan",
+    "sole_transforms",
+]
