@@ -4,8 +4,9 @@
 
 Everything drawn is read back from the ``.rrd`` (``rerun.chunk.RrdReader``): the robot's shapes,
 the COG and its trail, measured and reference ZMP, the support polygon, the footprints, the
-feet's force arrows (3-D view), and the ZMP, COG and force plots with the instant marked. It
-stands in for a screenshot of the viewer where none can be taken (no GPU, no display).
+feet's force arrows (3-D view), and the ZMP, COG and force plots (and the commanded and measured
+velocity, when recorded) with the instant marked. A quick look without a browser; the real viewer
+runs headless too (``../shared/tools/rerun-screenshot``, README "Looking at episodes in Rerun").
 """
 
 from __future__ import annotations
@@ -100,7 +101,10 @@ def render(path: str | Path, t: float, out: str | Path) -> Path:
     ax.add_collection3d(Poly3DCollection(polys, facecolors=colors, edgecolors=(0.3, 0.3, 0.3, 0.4), linewidths=0.3))
     for c in at(temporal, "/world/robot/spheres", "Ellipsoids3D:centers", t) or []:
         ax.scatter(*c, s=260, color=(0.85, 0.7, 0.6))
-    for s in static.get("/world/footprints", {}).get("LineStrips3D:strips", []):
+    steps = static.get("/world/footprints", {}).get("LineStrips3D:strips") or at(
+        temporal, "/world/footprints", "LineStrips3D:strips", t
+    )  # a ReferenceGait's footprints (static), else the footholds planned by t
+    for s in steps or []:
         s = np.array(s)
         ax.plot(s[:, 0], s[:, 1], s[:, 2], color="0.55", lw=0.8)
     zp = static.get("/world/reference/zmp_path", {}).get("LineStrips3D:strips")
@@ -138,16 +142,28 @@ def render(path: str | Path, t: float, out: str | Path) -> Path:
     ax.view_init(elev=18, azim=-60)
     ax.set_title(f"Rh-1 at t = {t:.2f} s (3-D view; orange: foot forces, 1 mm/N)", fontsize=9)
     ax.legend(loc="upper left", fontsize=7)
-    for row, (ent, title) in enumerate(
-        (("/plots/zmp", "ZMP (m)"), ("/plots/cog", "COG (m)"), ("/plots/force", "vertical reaction force (N)"))
-    ):
-        a = fig.add_subplot(3, 2, 2 * row + 2)
+    panels = [("/plots/zmp", "ZMP (m)"), ("/plots/cog", "COG (m)"), ("/plots/force", "vertical reaction force (N)")]
+    if "/plots/velocity" in temporal:
+        panels.insert(0, ("/plots/velocity", "commanded (light, wide) vs measured velocity (m/s, rad/s)"))
+    for row, (ent, title) in enumerate(panels):
+        a = fig.add_subplot(len(panels), 2, 2 * row + 2)
         if ent in temporal:
             times, comps = temporal[ent]
             vals = np.array(comps["Scalars:scalars"], dtype=float)
             names = static.get(ent, {}).get("SeriesLines:names", [f"{k}" for k in range(vals.shape[1])])
+            paired = ent == "/plots/velocity"  # command and measurement in the recorded colours, as in the viewer
+            rgba = static.get(ent, {}).get("SeriesLines:colors") or []
             for k in range(vals.shape[1]):
-                a.plot(times, vals[:, k], lw=1.0, ls="--" if "reference" in names[k] else "-", label=names[k])
+                cmd = names[k].startswith("cmd ")
+                col = [(rgba[k] >> sh & 255) / 255 for sh in (24, 16, 8)] if paired and k < len(rgba) else None
+                a.plot(
+                    times,
+                    vals[:, k],
+                    lw=3.0 if cmd else 1.0,
+                    color=col,
+                    ls="--" if "reference" in names[k] else "-",
+                    label=names[k],
+                )
         a.axvline(t, color="0.3", lw=0.8)
         a.set_title(title, fontsize=9)
         a.tick_params(labelsize=7)

@@ -193,3 +193,12 @@ def test_env_recording_reads_frame_values_from_info_without_a_reference(tmp_path
     r = np.array(temporal["/plots/reward"]["Scalars:scalars"], dtype=float)
     np.testing.assert_allclose(r[1:], [[1.0, 1.5]] * 4)
     assert "/plots/velocity" not in read(tmp_path / "ep_1.rrd")[0]
+
+
+def test_scene_picture_draws_the_velocity_plot_and_the_planned_footholds(recorded, tmp_path) -> None:
+    from agents.scene import at, load, render
+
+    _, times, path, _ = recorded
+    _, temporal = load(path)
+    assert len(at(temporal, "/world/footprints", "LineStrips3D:strips", times[15])) == 3  # the plan of frame 10
+    assert render(path, float(times[15]), tmp_path / "scene.png").stat().st_size > 20_000
