@@ -79,7 +79,7 @@ FRAME_KEYS = {"command": 3, "velocity": 3, "zmp_ref": 2, "com_ref": 3, "footstep
 """Per-frame values ``EpisodeRecorder.record(frame=...)`` takes (and ``EnvRecording`` reads from ``info``): their
 widths; ``footsteps`` is (K, 4), the others vectors."""
 VELOCITY_COLORS = [(31, 119, 180), (44, 160, 44), (214, 39, 40)]  # vx, vy, ωz: measured; commanded lighter
-EYE_OFFSET = np.array([1.25, -1.85, 0.45])  # the 3-D view's camera, from the point it looks at (m)
+EYE_OFFSET = np.array([1.65, -1.55, 0.4])  # the 3-D view's camera, from the point it looks at (m)
 PALETTE = [
     (31, 119, 180),
     (255, 127, 14),
