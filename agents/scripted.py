@@ -59,8 +59,9 @@ def leg_correction(model: dyn.Model, data, q: Array, shift: Array, leg_idx: dict
     out = {}
     for side in "lr":
         fid = model.frame_id(f"{side}_sole")
-        frame_jacobian_world_aligned(model.topology, model.frame_parent, data.oMf, data.oMi, data.joint_twists, fid,
-                                     data.J)
+        frame_jacobian_world_aligned(
+            model.topology, model.frame_parent, data.oMf, data.oMi, data.joint_twists, fid, data.J
+        )
         out[side] = np.linalg.solve(data.J[:, 6 + leg_idx[side]], twist)
     return out
 
@@ -214,7 +215,7 @@ def evaluate_walk(ref: ReferenceGait, log: dict) -> WalkMetrics:
 
 
 class ScriptedPolicy:
-    """The scripted controller as a policy on ``Rh1Walk-v0`` observations (observation → action).
+    """The scripted controller as a policy on ``Rh1Walk-v0`` or ``Rh1Walk-v1`` observations (observation → action).
 
     With the env's default residual actions, PD and feed-forward on the reference already run
     inside the env (the zero action plays the reference); this policy adds the controller's
@@ -234,18 +235,30 @@ class ScriptedPolicy:
         the loop as damped (12 seeded episodes: no falls; 20/s: one fall)."""
         return ScriptedGains(leak=10.0)
 
+    @staticmethod
+    def default_gains_v1() -> ScriptedGains:
+        """The gains on ``Rh1Walk-v1``: a weaker COG term and a stronger ZMP term than v0's (its online
+        reference has no multibody second stage, so its COG and ZMP disagree by ≈ 2 cm RMS and the ZMP
+        term must win), and a slower filter (leak 6/s). Chosen on seeds 100–139 (40 episodes each):
+        v0's gains fell in 33 episodes, these in 0 (``docs/gait.md``)."""
+        return ScriptedGains(k_com=0.3, k_zmp=0.5, leak=6.0)
+
     def __init__(self, env, gains: ScriptedGains | None = None) -> None:
         core = env.unwrapped.core if hasattr(env, "unwrapped") and hasattr(env.unwrapped, "core") else env.core
         cfg = core.config
         if cfg.action_mode != "residual":
             raise ValueError(f"ScriptedPolicy needs action_mode='residual', got {cfg.action_mode!r}")
+        from rh1_env.command_core import CommandCore, observation_structure_v1
         from rh1_env.core import observation_structure
 
-        self.gains = self.default_gains() if gains is None else gains
+        v1 = isinstance(core, CommandCore)
+        if gains is None:
+            gains = self.default_gains_v1() if v1 else self.default_gains()
+        self.gains = gains
         self.model = m = core.model
         self.scale = float(cfg.residual_scale)
         self.dt = float(core.control_dt)
-        self.s = observation_structure()
+        self.s = observation_structure_v1() if v1 else observation_structure()
         self._leg_idx = leg_joint_indices(m)
         self._data = m.create_data()
         self._q = m.neutral_configuration()
@@ -267,7 +280,7 @@ class ScriptedPolicy:
         if self.shift.shape[0] != o.shape[0]:
             self.shift = np.zeros((o.shape[0], 2))
         s, g = self.s, self.gains
-        ref_c = o[:, s["ref_com_ahead"]][:, 0:2]  # the reference now
+        ref_c = o[:, s["ref_com"]] if "ref_com" in s else o[:, s["ref_com_ahead"]][:, 0:2]  # the reference now
         ref_z = o[:, s["ref_zmp_ahead"]][:, 0:2]
         on_floor = (o[:, s["foot_force"]].sum(axis=1) > 0.0)[:, None]
         target = g.k_com * (ref_c - o[:, s["com"]][:, :2]) + g.k_zmp * (o[:, s["zmp"]] - ref_z) * on_floor

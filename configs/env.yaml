@@ -1,4 +1,4 @@
-# Rh1Walk-v0: every field is a constructor argument of rh1_env.Rh1WalkEnv of the same name
+# Rh1Walk-v0 and v1: every field is a constructor argument of rh1_env.Rh1WalkEnv of the same name
 # (nested sections flatten: reward.zmp -> reward_weights["zmp"]). A wrong field raises an
 # error that names it.
 control_frequency: 50          # Hz: one env step = 1 / 50 s = 20 physics substeps at dt = 1 ms
@@ -22,6 +22,14 @@ gait:                          # each reset draws a reference gait from these ra
   cache_size: 256              # reference gaits kept in memory (generating one takes ~0.3 s)
   cache_dir: null              # null: $RH1_WALK_CACHE or ~/.cache/rh1_walk; false: none. Gaits are kept
                                # there between runs, keyed by their parameters, the code and the robot
+commands:                      # Rh1Walk-v1: velocity commands (heading frame), drawn per robot from these ranges
+  vx: [-0.1, 0.3]              # m/s forward (0.3 = 1.6 x the paper's 0.19; the planner shortens the step period)
+  vy: [-0.1, 0.1]              # m/s to the left
+  wz: [-0.4, 0.4]              # rad/s, + = left turn (draws whose outer foot would step too far are drawn again)
+  zero_probability: 0.1        # share of draws that are zero: stand still
+  interval: [4.0, 10.0]        # s between redraws
+  start_delay: 0.8             # s from a command given while standing to the first weight shift (0.4: the
+                               # COG starts so abruptly that the scripted controller falls in 12 % of episodes)
 reward:                        # weights; each term is in info["reward_<name>"]
   zmp: 1.0                     # exp(-|p - p_ref|² / σ_zmp²)
   com: 1.0                     # exp(-|c - c_ref|² / σ_com²)
@@ -31,11 +39,15 @@ reward:                        # weights; each term is in info["reward_<name>"]
   alive: 1.0                   # per step while not fallen
   torque: 0.1                  # -mean((τ / τ_max)²)
   energy: 0.01                 # -Σ|τ θ̇| dt per step (J)
+  velocity: 1.0                # v1: exp(-|v - v_cmd|² / σ_velocity²), COG velocity in the heading frame
+  yaw_rate: 0.5                # v1: exp(-(ω_z - ω_cmd)² / σ_yaw_rate²)
 reward_scales:                 # σ of the tracking terms
   zmp: 0.05                    # m
   com: 0.05                    # m
   joints: 0.5                  # rad (norm over the 21 joints)
   feet: 0.05                   # m
+  velocity: 0.25               # m/s (v1)
+  yaw_rate: 0.3                # rad/s (v1)
 disturbances:                  # horizontal pushes on the pelvis (evaluation, robust training)
   push_impulse: [0.0, 0.0]     # N·s, drawn per push; [0, 0]: no pushes
   push_interval: [2.0, 4.0]    # s between pushes (the first comes one draw after the reset)

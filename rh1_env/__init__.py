@@ -1,12 +1,14 @@
 """Gymnasium environments for learned humanoid walking on the Rh-1 robot.
 
-Importing ``rh1_env`` registers ``Rh1Walk-v0`` (single env and native vector env)::
+Importing ``rh1_env`` registers ``Rh1Walk-v0`` (one precomputed gait per episode) and ``Rh1Walk-v1``
+(velocity commands on references made online), each as a single env and a native vector env::
 
     import gymnasium as gym
     import rh1_env  # noqa: F401
 
     env = gym.make("Rh1Walk-v0")
     envs = gym.make_vec("Rh1Walk-v0", num_envs=64, vectorization_mode="vector_entry_point")
+    env = gym.make("Rh1Walk-v1"); env.unwrapped.set_command([0.19, 0.0, 0.0])
 """
 
 from __future__ import annotations
@@ -21,6 +23,14 @@ if "Rh1Walk-v0" not in registry:
         entry_point="rh1_env.walk_env:Rh1WalkEnv",
         vector_entry_point="rh1_env.vector_env:Rh1WalkVectorEnv",
         max_episode_steps=MAX_EPISODE_STEPS,
+    )
+
+if "Rh1Walk-v1" not in registry:
+    register(
+        id="Rh1Walk-v1",
+        entry_point="rh1_env.command_env:Rh1WalkV1Env",
+        vector_entry_point="rh1_env.command_env:Rh1WalkV1VectorEnv",
+        max_episode_steps=1000,  # 20 s at 50 Hz
     )
 
 

@@ -33,6 +33,8 @@ ENV_YAML = CONFIG_DIR / "env.yaml"
 
 ACTION_MODES = ("residual", "absolute", "torque")
 REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
+REWARD_TERMS_V1 = (*REWARD_TERMS, "velocity", "yaw_rate")  # Rh1Walk-v1 adds the velocity-tracking terms
+COMMAND_AXES = ("vx", "vy", "wz")
 LOOKAHEAD = (0.0, 0.1, 0.2, 0.4)  # s: reference COG and ZMP now and ahead in the observation
 
 
@@ -108,9 +110,19 @@ class EnvConfig:
             "alive": 1.0,
             "torque": 0.1,
             "energy": 0.01,
+            "velocity": 1.0,
+            "yaw_rate": 0.5,
         }
     )
-    reward_scales: dict = field(default_factory=lambda: {"zmp": 0.05, "com": 0.05, "joints": 0.5, "feet": 0.05})
+    reward_scales: dict = field(
+        default_factory=lambda: {"zmp": 0.05, "com": 0.05, "joints": 0.5, "feet": 0.05, "velocity": 0.25,
+                                 "yaw_rate": 0.3}
+    )
+    # Rh1Walk-v1: velocity commands (heading frame) drawn from these ranges, redrawn every command_interval s
+    command_ranges: dict = field(default_factory=lambda: {"vx": (-0.1, 0.3), "vy": (-0.1, 0.1), "wz": (-0.4, 0.4)})
+    command_zero_probability: float = 0.1
+    command_interval: tuple = (4.0, 10.0)
+    start_delay: float = 0.8  # s from a command given while standing to the first weight shift
     min_pelvis_height: float = 0.45
     max_tilt: float = 0.8
     terminate_on_non_foot_contact: bool = True
@@ -142,6 +154,18 @@ class EnvConfig:
                 flat["gait_ranges"] = val
             elif key == "reward":
                 flat["reward_weights"] = val
+            elif key == "commands":
+                if not isinstance(val, dict):
+                    raise EnvConfigError("commands must be a mapping")
+                for k2, v2 in val.items():
+                    if k2 in COMMAND_AXES:
+                        flat.setdefault("command_ranges", {})[k2] = v2
+                    elif k2 in ("zero_probability", "interval", "start_delay"):
+                        flat["start_delay" if k2 == "start_delay" else f"command_{k2}"] = v2
+                    else:
+                        raise EnvConfigError(
+                            f"commands.{k2}: unknown field; fields: vx, vy, wz, zero_probability, interval, start_delay"
+                        )
             elif key == "disturbances":
                 if not isinstance(val, dict):
                     raise EnvConfigError("disturbances must be a mapping")
@@ -210,8 +234,8 @@ class EnvConfig:
         if not isinstance(c.reward_weights, dict):
             raise EnvConfigError("reward must be a mapping of weights")
         for key in c.reward_weights:
-            if key not in REWARD_TERMS:
-                raise EnvConfigError(f"reward.{key}: unknown term; terms: {', '.join(REWARD_TERMS)}")
+            if key not in REWARD_TERMS_V1:
+                raise EnvConfigError(f"reward.{key}: unknown term; terms: {', '.join(REWARD_TERMS_V1)}")
         out["reward_weights"] = {
             **EnvConfig().reward_weights,
             **{k: _num(v, f"reward.{k}") for k, v in c.reward_weights.items()},
@@ -219,12 +243,25 @@ class EnvConfig:
         if not isinstance(c.reward_scales, dict):
             raise EnvConfigError("reward_scales must be a mapping")
         for key in c.reward_scales:
-            if key not in ("zmp", "com", "joints", "feet"):
+            if key not in ("zmp", "com", "joints", "feet", "velocity", "yaw_rate"):
                 raise EnvConfigError(f"reward_scales.{key}: unknown term")
         out["reward_scales"] = {
             **EnvConfig().reward_scales,
             **{k: _num(v, f"reward_scales.{k}", 0.0, strict=True) for k, v in c.reward_scales.items()},
         }
+        if not isinstance(c.command_ranges, dict):
+            raise EnvConfigError("commands must be a mapping of [low, high] ranges (vx, vy, wz)")
+        cr = {}
+        for key, val in c.command_ranges.items():
+            if key not in COMMAND_AXES:
+                raise EnvConfigError(f"commands.{key}: unknown command; commands: vx, vy, wz")
+            cr[key] = _range(val, f"commands.{key}")
+        out["command_ranges"] = {**EnvConfig().command_ranges, **cr}
+        out["command_zero_probability"] = _num(c.command_zero_probability, "commands.zero_probability", 0.0, 1.0)
+        out["command_interval"] = _range(c.command_interval, "commands.interval")
+        if out["command_interval"][0] <= 0.0:
+            raise EnvConfigError(f"commands.interval must be > 0 s, got {list(out['command_interval'])}")
+        out["start_delay"] = _num(c.start_delay, "commands.start_delay", 0.0, 10.0)
         return replace(c, **out)
 
 

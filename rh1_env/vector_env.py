@@ -10,7 +10,7 @@ as ``SyncVectorEnv`` does, so it gives the numbers of ``gymnasium.make("Rh1Walk-
 seed s + i, bit for bit.
 
 :class:`SB3VecEnv` adapts it to stable-baselines3's ``VecEnv`` (``terminal_observation``,
-``TimeLimit.truncated``).
+``TimeLimit.truncated``); ``SB3VecEnv(n, version="v1")`` adapts ``Rh1Walk-v1`` the same way.
 """
 
 from __future__ import annotations
@@ -31,6 +31,11 @@ from .walk_env import check_action
 
 class Rh1WalkVectorEnv(VectorEnv):
     """N Rh1Walk-v0 robots in one :class:`dynamics.BatchSimulator` (module doc)."""
+
+    core_class: Any = WalkCore
+    obs_size: int = OBS_SIZE
+    structure = staticmethod(observation_structure)
+    reset_option = "gait"  # the per-robot reset option: options["gait"] (v0), options["command"] (v1)
 
     def __init__(
         self,
@@ -53,14 +58,14 @@ class Rh1WalkVectorEnv(VectorEnv):
         self.metadata = {"autoreset_mode": mode, "render_modes": []}
         self.render_mode = None
         self.config = EnvConfig.from_yaml_and_kwargs(config, **kwargs)
-        self.core = WalkCore(self.num_envs, self.config, parallel=parallel)
+        self.core = self.core_class(self.num_envs, self.config, parallel=parallel)
         self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
         nj = self.core.nj
         self.single_action_space = spaces.Box(-1.0, 1.0, (nj,), dtype=np.float32)
-        self.single_observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE,), dtype=np.float32)
+        self.single_observation_space = spaces.Box(-np.inf, np.inf, (self.obs_size,), dtype=np.float32)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.observation_structure = observation_structure()
+        self.observation_structure = self.structure()
         self._rngs: list[np.random.Generator] = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
         self._steps = np.zeros(self.num_envs, dtype=np.int64)
@@ -88,10 +93,12 @@ class Rh1WalkVectorEnv(VectorEnv):
             for i, s in enumerate(seeds):
                 if mask[i]:
                     self._rngs[i] = seeding.np_random(s)[0]
-        gaits = options.get("gait")
+        per = options.get(self.reset_option)
+        if isinstance(per, np.ndarray) and per.ndim == 2:
+            per = list(per)
         for i in np.flatnonzero(mask):
-            gait = gaits[i] if isinstance(gaits, (list, tuple)) else gaits
-            self._reset_one(int(i), gait)
+            item = per[i] if isinstance(per, (list, tuple)) and not _is_vector(per) else per
+            self._reset_one(int(i), item)
         self._ready = True
         obs = self.core.evaluate()[0]
         return obs.astype(np.float32), {}
@@ -128,6 +135,11 @@ class Rh1WalkVectorEnv(VectorEnv):
         return obs, reward, terminated, truncated, infos
 
 
+def _is_vector(x: Any) -> bool:
+    """A flat list of numbers (one command for every robot) rather than one entry per robot."""
+    return isinstance(x, (list, tuple)) and len(x) > 0 and all(isinstance(v, (int, float)) for v in x)
+
+
 class SB3VecEnv:
     """stable-baselines3 ``VecEnv`` over :class:`Rh1WalkVectorEnv` (same-step autoreset).
 
@@ -139,9 +151,16 @@ class SB3VecEnv:
         from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
         class _Adapter(VecEnv):
-            def __init__(self, num_envs: int = 1, **env_kwargs: Any) -> None:
+            def __init__(self, num_envs: int = 1, version: str = "v0", **env_kwargs: Any) -> None:
                 env_kwargs.setdefault("autoreset_mode", "SameStep")
-                self.venv = Rh1WalkVectorEnv(num_envs, **env_kwargs)
+                if version == "v1":
+                    from .command_env import Rh1WalkV1VectorEnv
+
+                    self.venv = Rh1WalkV1VectorEnv(num_envs, **env_kwargs)
+                elif version == "v0":
+                    self.venv = Rh1WalkVectorEnv(num_envs, **env_kwargs)
+                else:
+                    raise ValueError(f"version must be 'v0' or 'v1', got {version!r}")
                 super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
                 self._actions = None
                 self._seed: int | None = None
@@ -181,7 +200,16 @@ class SB3VecEnv:
 
             def env_method(self, method_name, *method_args, indices=None, **method_kwargs):
                 fn = getattr(self.venv, method_name)
+                if method_name == "set_command":  # per robot: the adapter's indices are the robots
+                    idx = list(self._get_indices(indices))
+                    fn(*method_args, robots=idx, **method_kwargs)
+                    return [None for _ in idx]
                 return [fn(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
+
+            def set_command(self, command, indices=None, hold: bool = True) -> None:
+                """(vx, vy, ωz) for every robot or for ``indices`` (Rh1Walk-v1)."""
+                idx = None if indices is None else list(self._get_indices(indices))
+                self.venv.set_command(command, robots=idx, hold=hold)
 
             def env_is_wrapped(self, wrapper_class, indices=None):
                 return [False for _ in self._get_indices(indices)]

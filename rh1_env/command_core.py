@@ -1,0 +1,321 @@
+"""The batched core of Rh1Walk-v1: N robots walking velocity commands on online ZMP references.
+
+:class:`CommandCore` is to ``Rh1Walk-v1`` what :class:`rh1_env.core.WalkCore` is to v0: the single
+env and the native vector env are thin shells over it, so a vector env of N robots gives the
+numbers of N single envs with the same seeds. The physics is :class:`dynamics.BatchSimulator`; the
+references come from :class:`rh1_env.gait.online.OnlineGait`, made ``LEAD`` samples (40 ms) ahead
+of the robots, so nothing is generated at reset and nothing is cached.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+import dynamics as dyn
+
+from ._kernels_v1 import observe_reward_v1_kernel
+from .core import COMMAND_AXES, REWARD_TERMS_V1, EnvConfig, EnvConfigError, leg_mask
+from .gait import GaitParams
+from .gait.online import AHEAD, RING, OnlineGait
+
+Array = NDArray[np.float64]
+LEAD = 8  # samples the reference is made ahead of the robots (40 ms)
+
+OBS_LAYOUT_V1: tuple[tuple[str, int, str], ...] = (
+    ("joint_pos", 21, "joint angles θ (rad), model.joint_names order"),
+    ("joint_vel", 21, "joint rates θ̇ (rad/s)"),
+    ("gravity", 3, "gravity direction in the pelvis frame (unit vector)"),
+    ("base_lin_vel", 3, "pelvis linear velocity, pelvis frame (m/s)"),
+    ("base_ang_vel", 3, "pelvis angular velocity, pelvis frame (rad/s)"),
+    ("base_height", 1, "pelvis height above the floor (m)"),
+    ("com", 3, "COG relative to the stance sole, stance-sole frame (m)"),
+    ("zmp", 2, "measured ZMP relative to the stance sole, stance-sole frame (m; 0 off the floor)"),
+    ("foot_force", 2, "vertical floor force on the left and right foot / m g"),
+    ("phase", 2, "gait stride phase φ: sin 2πφ, cos 2πφ (0 while standing)"),
+    ("next_steps", 6, "next two footsteps (x, y, yaw) relative to the stance sole (planned from the command)"),
+    ("command", 3, "velocity command (vx, vy m/s; ωz rad/s), heading frame"),
+    ("ref_com", 2, "reference COG (x, y) now, stance-sole frame"),
+    ("ref_com_vel", 2, "reference COG velocity (x, y) now, stance-sole axes (m/s)"),
+    ("ref_zmp_ahead", 8, "reference ZMP (x, y) now and at +0.1, +0.2, +0.4 s (as planned now), stance-sole frame"),
+    ("ref_joint_pos", 21, "reference joint angles now (rad)"),
+)
+OBS_SIZE_V1 = sum(n for _, n, _ in OBS_LAYOUT_V1)
+
+
+def observation_structure_v1() -> dict[str, slice]:
+    out, k = {}, 0
+    for name, n, _ in OBS_LAYOUT_V1:
+        out[name] = slice(k, k + n)
+        k += n
+    return out
+
+
+class CommandCore:
+    """N robots, their online references and commands: reset, act, observe, reward, terminate."""
+
+    def __init__(self, num_envs: int, config: EnvConfig, parallel: bool = True, gait: GaitParams | None = None) -> None:
+        self.config = cfg = config
+        self.num_envs = N = int(num_envs)
+        self.sim = dyn.BatchSimulator(N, config=cfg.sim_config, parallel=parallel)
+        self.model = m = self.sim.model
+        self.nj = m.njoints
+        leg = leg_mask(m)
+        if cfg.action_mode == "torque":
+            self.sim.set_pd_gains(0.0, 0.0)
+        else:
+            self.sim.set_pd_gains(np.where(leg, cfg.kp_leg, cfg.kp_upper), np.where(leg, cfg.kd_leg, cfg.kd_upper))
+        self.params = p = GaitParams.from_yaml() if gait is None else gait
+        self.control_dt = 1.0 / cfg.control_frequency
+        self.n_sub = max(1, round(self.control_dt / self.sim.dt))
+        self.ref_dt = p.dt
+        self.chunks = round(self.control_dt / self.ref_dt)
+        if abs(self.chunks * self.ref_dt - self.control_dt) > 1e-9 or self.n_sub % self.chunks:
+            raise EnvConfigError(
+                f"control_frequency: one control period ({self.control_dt:g} s) must be a whole number of "
+                f"reference samples ({self.ref_dt:g} s) and of physics steps per sample"
+            )
+        self.lead_k = round(0.02 / self.ref_dt)  # joint targets 20 ms ahead, as the scripted controller
+        self.gen = OnlineGait(
+            N, p, m, start_delay=cfg.start_delay, lead=max(LEAD, self.lead_k + self.chunks), ff_stride=self.chunks
+        )
+        self._check_command_ranges()
+        self.steps = np.zeros(N, dtype=np.int64)  # control steps since each robot's reset
+        self.prev_com = np.zeros((N, 3))
+        self._mid = 0.5 * (m.q_lower + m.q_upper)
+        self._half = 0.5 * (m.q_upper - m.q_lower)
+        self.mg = m.total_mass * float(np.linalg.norm(m.gravity))
+        self._weights = np.array([cfg.reward_weights[t] for t in REWARD_TERMS_V1])
+        self._scales = np.array(
+            [cfg.reward_scales[t] for t in ("zmp", "com", "joints", "feet", "velocity", "yaw_rate")]
+        )
+        self._obs = np.zeros((N, OBS_SIZE_V1))
+        self._terms = np.zeros((N, len(REWARD_TERMS_V1)))
+        self._reward = np.zeros(N)
+        self._terminated = np.zeros(N, dtype=bool)
+        self._fallen = np.zeros(N, dtype=bool)
+        self._tilt = np.zeros(N)
+        self.velocity = np.zeros((N, 3))
+        self._cmd_rng: list[np.random.Generator | None] = [None] * N
+        self._next_cmd = np.full(N, np.inf)
+        self.hold = np.zeros(N, dtype=bool)  # a command set by hand: no redraws until the next reset
+        self._push_rng: list[np.random.Generator | None] = [None] * N
+        self._next_push = np.full(N, np.inf)
+        self.pushes = np.zeros(N, dtype=np.int64)
+        self._rows = np.arange(N)
+        self._ahead = np.array(AHEAD)
+
+    # -- commands -----------------------------------------------------------------------------------------
+    def _check_command_ranges(self) -> None:
+        """Every command range must lie within what the legs reach (``OnlineGait.max_speed``)."""
+        top = self.gen.max_speed
+        for j, key in enumerate(COMMAND_AXES):
+            lo, hi = self.config.command_ranges[key]
+            if max(abs(lo), abs(hi)) > top[j] + 1e-12:
+                unit = "rad/s" if key == "wz" else "m/s"
+                raise EnvConfigError(
+                    f"commands.{key} = [{lo:g}, {hi:g}] {unit} goes beyond what the legs reach, ±{top[j]:.4g} {unit} "
+                    f"(gait.max_step_length, max_side_step, max_turn_per_step over the shortest step period)"
+                )
+
+    def draw_command(self, rng: np.random.Generator) -> Array:
+        """A command from the configured ranges (zero with ``command_zero_probability``); combinations the
+        legs cannot reach (the outer foot of a fast turn) are drawn again."""
+        cfg = self.config
+        if rng.uniform() < cfg.command_zero_probability:
+            return np.zeros(3)
+        for _ in range(1000):
+            c = np.array([rng.uniform(*cfg.command_ranges[k]) for k in COMMAND_AXES])
+            try:
+                self.gen.check_reach(c)
+                return c
+            except ValueError:
+                continue
+        raise EnvConfigError("commands: no reachable command found in 1000 draws; narrow the ranges")
+
+    def set_command(self, command: Array, robots: NDArray | None = None, hold: bool = True) -> None:
+        """Set (vx, vy, ωz) for every robot or for ``robots`` (validated); with ``hold`` it is kept until the
+        next reset instead of being redrawn."""
+        idx = self._rows if robots is None else np.atleast_1d(np.asarray(robots, dtype=np.int64))
+        self.gen.set_command(command, idx)
+        self.hold[idx] = hold
+
+    @property
+    def command(self) -> Array:
+        return self.gen.command
+
+    def _commands_due(self) -> None:
+        due = np.flatnonzero((self.elapsed() >= self._next_cmd - 1e-9) & ~self.hold)
+        lo, hi = self.config.command_interval
+        for i in due:
+            g = self._cmd_rng[i]
+            self.gen.set_command(self.draw_command(g), [int(i)])
+            self._next_cmd[i] += g.uniform(lo, hi)
+
+    # -- time -----------------------------------------------------------------------------------------------
+    def elapsed(self) -> Array:
+        return self.steps * self.control_dt
+
+    def sample_index(self) -> NDArray:
+        """(N,) each robot's reference sample now."""
+        return self.steps * self.chunks
+
+    # -- reset ------------------------------------------------------------------------------------------------
+    def reset_robot(self, i: int, rng: np.random.Generator, command: Array | None = None) -> None:
+        """Robot i standing at the origin (the generator's first sample plus reset noise), with a drawn
+        command (redrawn every ``command_interval``) or ``command`` held for the episode."""
+        cfg = self.config
+        self._cmd_rng[i] = np.random.default_rng(rng.integers(2**63))
+        self._push_rng[i] = np.random.default_rng(rng.integers(2**63))
+        if command is None:
+            c = self.draw_command(self._cmd_rng[i])
+            self.hold[i] = False
+            self._next_cmd[i] = self._cmd_rng[i].uniform(*cfg.command_interval)
+        else:
+            c = self.gen.validate_command(np.asarray(command, dtype=float), "options['command']")[0]
+            self.hold[i] = True
+            self._next_cmd[i] = np.inf
+        self.gen.reset(i, command=c)
+        m = self.model
+        noise = cfg.reset_noise_scale
+        q = self.gen.sample("q", 0, [i])[0].copy()
+        q[7:] = np.clip(q[7:] + rng.uniform(-noise, noise, self.nj), m.q_lower, m.q_upper)
+        v = np.zeros(m.nv)
+        v[6:] = rng.uniform(-noise, noise, self.nj)
+        self.sim.reset_robot_on_floor(i, q, v)
+        self.steps[i] = 0
+        self.prev_com[i] = self.sim.com()[i]
+        lo, hi = cfg.push_interval
+        self._next_push[i] = self._push_rng[i].uniform(lo, hi) if cfg.push_impulse[1] > 0 else np.inf
+        self.pushes[i] = 0
+
+    def _push_due(self) -> None:
+        """Pushes as in v0 (``WalkCore._push_due``): a horizontal force J / duration on the pelvis."""
+        cfg = self.config
+        due = np.flatnonzero(self.elapsed() >= self._next_push - 1e-9)
+        for i in due:
+            g = self._push_rng[i]
+            J = g.uniform(*cfg.push_impulse)
+            a = g.uniform(0.0, 2.0 * np.pi)
+            f = J / cfg.push_duration * np.array([np.cos(a), np.sin(a), 0.0])
+            self.sim.push(0, f, duration=cfg.push_duration, robots=[int(i)])
+            self._next_push[i] += g.uniform(*cfg.push_interval)
+            self.pushes[i] += 1
+
+    # -- stepping -------------------------------------------------------------------------------------------
+    def apply(self, actions: Array) -> NDArray:
+        """One control period for every robot in one compiled call; the references then move on by one
+        period (one compiled call). Returns the divergence flags."""
+        cfg = self.config
+        self._commands_due()
+        if cfg.push_impulse[1] > 0:
+            self._push_due()
+        a = np.clip(actions, -1.0, 1.0)
+        k = self.sample_index()[None, :] + np.arange(self.chunks)[:, None]  # (chunks, N)
+        slots = k % RING
+        rows = self._rows[None, :]
+        R = self.gen.rings
+        if cfg.action_mode == "torque":
+            tau = np.broadcast_to(self.model.effort_limit * a, (self.chunks, self.num_envs, self.nj))
+            diverged = self.sim.step(np.ascontiguousarray(tau), self.n_sub, np.zeros_like(tau))
+        else:
+            tau = R["tau"][rows, slots] if cfg.feedforward else np.zeros((self.chunks, self.num_envs, self.nj))
+            if cfg.action_mode == "residual":
+                target = R["q"][rows, (k + self.lead_k) % RING, 7:] + cfg.residual_scale * a[None]
+            else:
+                target = np.broadcast_to(self._mid + self._half * a, tau.shape).copy()
+            diverged = self.sim.step(np.ascontiguousarray(tau), self.n_sub, np.ascontiguousarray(target))
+        self.steps += 1
+        self.gen.advance(self.chunks)
+        return diverged
+
+    # -- observation and reward -----------------------------------------------------------------------------
+    def evaluate(self, diverged: NDArray | None = None) -> tuple[Array, Array, NDArray, NDArray, dict]:
+        """Observations, rewards, terminated, truncated (never: the time limit is the wrapper's) and info."""
+        N = self.num_envs
+        diverged = np.zeros(N, dtype=bool) if diverged is None else diverged
+        k = self.sample_index()
+        slot = k % RING
+        prev = np.maximum(k - self.chunks, 0) % RING
+        R = self.gen.rings
+        cfg = self.config
+        observe_reward_v1_kernel(
+            self.sim.states,
+            self.sim.measurements,
+            self.model.nq,
+            2,
+            RING,
+            slot,
+            prev,
+            R["q"],
+            R["com"],
+            R["com_vel"],
+            R["zmp"],
+            R["zmp_ahead"],
+            R["feet"],
+            R["stance"],
+            R["phase"],
+            R["steps"],
+            R["stride"][self._rows, slot],
+            self.gen.command,
+            self.prev_com,
+            self.sim.applied_torque,
+            self.model.effort_limit,
+            self.mg,
+            self.sim.floor.height,
+            self.control_dt,
+            self._weights,
+            self._scales,
+            cfg.min_pelvis_height,
+            cfg.max_tilt,
+            self.sim.non_foot_contact(),
+            cfg.terminate_on_non_foot_contact,
+            diverged,
+            self._obs,
+            self._terms,
+            self._reward,
+            self._terminated,
+            self._fallen,
+            self._tilt,
+            self.velocity,
+        )
+        q = self.sim.q
+        info = {f"reward_{t}": self._terms[:, j].copy() for j, t in enumerate(REWARD_TERMS_V1)}
+        info.update(
+            {
+                "command": self.gen.command.copy(),
+                "velocity": self.velocity.copy(),
+                "zmp_ref": R["zmp"][self._rows, slot].copy(),
+                "com_ref": R["com"][self._rows, slot].copy(),
+                "tilt": self._tilt.copy(),
+                "fallen": self._fallen.copy(),
+                "diverged": diverged.copy(),
+                "time": self.elapsed(),
+                "x_position": q[:, 0].copy(),
+                "y_position": q[:, 1].copy(),
+                "pushes": self.pushes.copy(),
+            }
+        )
+        truncated = np.zeros(N, dtype=bool)
+        return self._obs.copy(), self._reward.copy(), self._terminated.copy(), truncated, info
+
+    def support_polygon_ok(self) -> NDArray:
+        """(N,) whether each robot's reference cart-table ZMP lies in its reference support polygon now."""
+        from .gait.footsteps import convex_hull, foot_corners, points_in_convex_polygon
+
+        k = self.sample_index() % RING
+        R = self.gen.rings
+        p = self.params
+        out = np.zeros(self.num_envs, dtype=bool)
+        for i in range(self.num_envs):
+            feet = R["feet"][i, k[i]]
+            on = R["contact"][i, k[i]] > 0.5
+            corners = [
+                foot_corners(f[0], f[1], f[3], p.foot_length, p.foot_width) for f, o in zip(feet, on, strict=True) if o
+            ]
+            poly = convex_hull(np.vstack(corners))
+            out[i] = bool(points_in_convex_polygon(R["cart_zmp"][i, k[i]][None], poly, 1e-9)[0])
+        return out
+
+
+__all__ = ["LEAD", "OBS_LAYOUT_V1", "OBS_SIZE_V1", "CommandCore", "observation_structure_v1"]

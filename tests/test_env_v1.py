@@ -1,0 +1,119 @@
+"""Rh1Walk-v1: registration, spaces, commands (set, drawn, validated), determinism, the native vector
+env against single envs, and walking the online reference."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import rh1_env  # noqa: F401
+from rh1_env.command_core import OBS_LAYOUT_V1, OBS_SIZE_V1
+from rh1_env.command_env import Rh1WalkV1VectorEnv
+from rh1_env.core import EnvConfigError
+
+
+def test_registered_spaces_and_observation_table() -> None:
+    env = gym.make("Rh1Walk-v1")
+    assert env.spec.max_episode_steps == 1000
+    assert env.observation_space.shape == (OBS_SIZE_V1,) == (103,)
+    s = env.unwrapped.observation_structure
+    assert sum(sl.stop - sl.start for sl in s.values()) == OBS_SIZE_V1 and list(s) == [n for n, _, _ in OBS_LAYOUT_V1]
+    obs, info = env.reset(seed=0, options={"command": [0.19, 0.0, 0.1]})
+    np.testing.assert_allclose(obs[s["command"]], [0.19, 0.0, 0.1], atol=1e-6)
+    np.testing.assert_allclose(obs[s["gravity"]], [0, 0, -1], atol=1e-3)
+    obs, r, _, _, info = env.step(np.zeros(21))
+    for key in ("command", "velocity", "zmp_ref", "com_ref", "reward_velocity", "reward_yaw_rate"):
+        assert key in info
+    assert abs(r - sum(v for k, v in info.items() if k.startswith("reward_"))) < 1e-9
+
+
+def test_zero_action_walks_the_commanded_speed() -> None:
+    env = gym.make("Rh1Walk-v1")
+    env.reset(seed=1, options={"command": [0.19, 0.0, 0.0]})
+    for _ in range(400):  # 8 s
+        _, _, term, _, info = env.step(np.zeros(21))
+        assert not term
+    x0 = info["x_position"]
+    for _ in range(170):  # two steps
+        _, _, term, _, info = env.step(np.zeros(21))
+    assert abs((info["x_position"] - x0) / 3.4 - 0.19) < 0.02
+
+
+def test_same_seed_same_episode_and_vector_env_equals_single_envs() -> None:
+    def single(seed: int) -> np.ndarray:
+        env = gym.make("Rh1Walk-v1")
+        obs = [env.reset(seed=seed)[0]]
+        for _ in range(30):
+            obs.append(env.step(np.zeros(21))[0])
+        return np.array(obs)
+
+    a, b = single(5), single(5)
+    np.testing.assert_array_equal(a, b)
+    venv = Rh1WalkV1VectorEnv(2)
+    obs = [venv.reset(seed=5)[0]]
+    for _ in range(30):
+        obs.append(venv.step(np.zeros((2, 21)))[0])
+    obs = np.array(obs)
+    np.testing.assert_array_equal(obs[:, 0], a)
+    np.testing.assert_array_equal(obs[:, 1], single(6))
+
+
+def test_commands_by_hand_per_robot_and_drawn() -> None:
+    venv = Rh1WalkV1VectorEnv(3)
+    venv.reset(seed=0)
+    venv.set_command([0.1, 0.0, 0.0], robots=[1])
+    np.testing.assert_array_equal(venv.command[1], [0.1, 0.0, 0.0])
+    assert venv.core.hold[1] and not venv.core.hold[0]
+    # drawn commands lie in the configured ranges and are redrawn
+    core = venv.core
+    rng = np.random.default_rng(0)
+    draws = np.array([core.draw_command(rng) for _ in range(500)])
+    assert np.all(draws[:, 0] >= -0.1) and np.all(draws[:, 0] <= 0.3) and np.all(np.abs(draws[:, 2]) <= 0.4)
+    assert 0.05 < np.mean(np.all(draws == 0, axis=1)) < 0.15
+    from rh1_env.vector_env import SB3VecEnv
+
+    sb3 = SB3VecEnv(2, version="v1")
+    sb3.reset()
+    sb3.env_method("set_command", [0.0, 0.05, 0.0], indices=[0])
+    np.testing.assert_array_equal(sb3.venv.command[0], [0.0, 0.05, 0.0])
+
+
+@pytest.mark.parametrize(
+    ("command", "match"),
+    [([np.nan, 0, 0], "NaN"), ([1, 2], "shape"), ([0.6, 0, 0], "vx = 0.6 m/s is out of range")],
+)
+def test_bad_commands_raise(command, match) -> None:
+    env = gym.make("Rh1Walk-v1")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=match):
+        env.unwrapped.set_command(command)
+    with pytest.raises(ValueError, match=match):
+        env.reset(options={"command": command})
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"command_ranges": {"vx": [-0.1, 0.6]}}, "commands.vx"),
+        ({"command_ranges": {"vz": [0, 1]}}, "commands.vz"),
+        ({"command_interval": [0.0, 1.0]}, "commands.interval"),
+        ({"command_zero_probability": 2.0}, "commands.zero_probability"),
+    ],
+)
+def test_bad_command_config_names_the_field(kwargs, match) -> None:
+    with pytest.raises(EnvConfigError, match=match):
+        gym.make("Rh1Walk-v1", **kwargs)
+
+
+def test_bad_yaml_commands_section(tmp_path) -> None:
+    import yaml
+
+    from rh1_env.core import ENV_YAML
+
+    cfg = yaml.safe_load(ENV_YAML.read_text())
+    cfg["commands"]["speed"] = 1.0
+    path = tmp_path / "env.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    with pytest.raises(EnvConfigError, match=r"commands\.speed"):
+        gym.make("Rh1Walk-v1", config=str(path))

@@ -1,0 +1,212 @@
+"""The online gait generator (rh1_env.gait.online) against independent oracles: forward kinematics,
+the batch pipeline on the same footsteps, the cart-table model, the support polygon."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import dynamics as dyn
+from rh1_env.gait import GaitParams
+from rh1_env.gait.footsteps import convex_hull, foot_corners, points_in_convex_polygon
+from rh1_env.gait.ik import crouched_configuration
+from rh1_env.gait.legik import LegGeometry, legs_com, solve_legs
+from rh1_env.gait.online import OnlineGait
+from rh1_env.gait.reference import generate_reference
+
+NAMES = ("com", "zmp", "cart_zmp", "feet", "contact", "q", "tau")
+
+
+def play(gen: OnlineGait, samples: int, schedule: dict[int, list] | None = None) -> dict[str, np.ndarray]:
+    """Samples 0 … samples−1 of robot 0, with command changes at given samples."""
+    out = {k: [] for k in NAMES}
+    for k in range(samples):
+        if schedule and k in schedule:
+            gen.set_command(schedule[k])
+        for n in NAMES:
+            out[n].append(gen.sample(n, k)[0].copy())
+        gen.advance(1)
+    return {k: np.array(v) for k, v in out.items()}
+
+
+@pytest.fixture(scope="module")
+def model():
+    return dyn.rh1_model()
+
+
+def test_closed_form_leg_ik_inverts_forward_kinematics(model) -> None:
+    geo = LegGeometry.from_model(model)
+    data = model.create_data()
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        q = crouched_configuration(model, bend=rng.uniform(0.2, 0.8))
+        q[:3] = rng.normal(size=3) * 0.3
+        q[3:7] = Rotation.from_rotvec(rng.normal(size=3) * 0.3).as_quat()
+        idx = 7 + geo.joints.ravel()
+        q[idx] += rng.uniform(-0.2, 0.2, 12)
+        q[7 + geo.joints[:, 3]] = np.abs(q[7 + geo.joints[:, 3]]) + 0.05  # knees bent
+        dyn.forward_kinematics(model, data, q)
+        soles = np.stack([data.oMf[model.frame_id("l_sole")], data.oMf[model.frame_id("r_sole")]])
+        legs, ok = solve_legs(geo, data.oMi[0, :3, 3], data.oMi[0, :3, :3], soles)
+        assert ok
+        np.testing.assert_allclose(legs, q[idx], atol=1e-10)
+        # the cheap COG equals the whole-body COG with the arms and waist at zero
+        q2 = q.copy()
+        q2[7:] = 0.0
+        q2[idx] = legs
+        com = np.zeros(3)
+        legs_com(geo.packed(), data.oMi[0, :3, 3].copy(), data.oMi[0, :3, :3].copy(), legs, com, np.zeros((3, 3, 3)))
+        np.testing.assert_allclose(com, dyn.center_of_mass(model, data, q2), atol=1e-12)
+
+
+def test_leg_geometry_rejects_another_structure(model) -> None:
+    from dataclasses import replace
+
+    bk = model.body_kin.copy()
+    bk[model.joint_id("l_knee_pitch") + 1, 12 + 3 : 12 + 6] = [1.0, 0.0, 0.0]  # knee about x
+    with pytest.raises(ValueError, match="l_knee_pitch"):
+        LegGeometry.from_model(replace(model, body_kin=bk))
+
+
+def test_constant_command_reproduces_the_batch_generator(model) -> None:
+    """Same footsteps as generate_reference (first stage), COG and ZMP within 1 mm after the start."""
+    p = GaitParams.from_yaml()
+    vx = p.step_length / p.step_period
+    gen = OnlineGait(1, p, model, start_delay=0.8)
+    gen.reset(0, command=[vx, 0.0, 0.0])
+    ref = generate_reference(p.replace(n_steps=20, t_start=0.8), model, multibody_passes=0)
+    # compare while the batch plan is not yet closing (its preview would see the closing step)
+    K = int((ref.params.duration - p.t_end - p.preview_time - 2 * p.step_period) / p.dt)
+    out = play(gen, K)
+    after = int(2.5 / p.dt)
+    assert np.abs(out["com"][after:, :2] - ref.com[after:K, :2]).max() < 1e-6
+    assert np.abs(out["com"][:, :2] - ref.com[:K, :2]).max() < 1e-3
+    assert np.abs(out["zmp"] - ref.zmp[:K]).max() < 1e-9
+    np.testing.assert_allclose(out["feet"][:, 0], ref.left[:K], atol=1e-9)
+    np.testing.assert_allclose(out["feet"][:, 1], ref.right[:K], atol=1e-9)
+    np.testing.assert_array_equal(out["contact"] > 0.5, ref.contact[:K])
+    legs = 7 + LegGeometry.from_model(model).joints.ravel()
+    assert np.abs(out["q"][after:, legs] - ref.q[after:K, legs]).max() < 1e-3
+    # the joint references realise the COG and the soles (forward kinematics)
+    data = model.create_data()
+    for k in range(0, K, 97):
+        q = out["q"][k]
+        np.testing.assert_allclose(dyn.center_of_mass(model, data, q), out["com"][k], atol=1e-5)
+        dyn.forward_kinematics(model, data, q)
+        for s, frame in enumerate(("l_sole", "r_sole")):
+            np.testing.assert_allclose(data.oMf[model.frame_id(frame), :3, 3], out["feet"][k, s, :3], atol=1e-9)
+
+
+def test_feedforward_is_the_contact_consistent_inverse_dynamics(model) -> None:
+    """Away from contact switches (where it is interpolated over 20 ms) the torques are
+    feedforward.py's on the same reference."""
+    from rh1_env.gait.feedforward import contact_consistent_feedforward
+
+    p = GaitParams.from_yaml()
+    gen = OnlineGait(1, p, model, start_delay=0.8)
+    gen.reset(0, command=[p.step_length / p.step_period, 0.0, 0.0])
+    ref = generate_reference(p.replace(n_steps=6, t_start=0.8), model, multibody_passes=0)
+    K = 1200
+    out = play(gen, K)
+    ff = contact_consistent_feedforward(model, ref)[:K]
+    switch = np.flatnonzero(np.any(np.diff(ref.contact[:K], axis=0), axis=1))
+    far = np.ones(K, dtype=bool)
+    far[:20] = False
+    for s in switch:
+        far[max(s - 6, 0) : s + 7] = False
+    err = np.abs(out["tau"][far] - ff[far]).max()
+    assert err < 0.5, err  # N·m, of torques up to ~60 N·m
+
+
+SCHEDULE = {
+    0: [0.19, 0.0, 0.0],
+    700: [0.19, 0.0, 0.3],
+    1400: [0.0, 0.1, 0.0],
+    2100: [0.0, 0.0, 0.0],
+    2800: [0.25, -0.05, -0.2],
+    3500: [-0.1, 0.0, 0.0],
+    4200: [0.0, 0.0, 0.0],
+}
+
+
+@pytest.fixture(scope="module")
+def scheduled(model):
+    gen = OnlineGait(1, GaitParams.from_yaml(), model, start_delay=0.8)
+    gen.reset(0)
+    return play(gen, 5200, SCHEDULE), gen
+
+
+def test_command_changes_are_continuous_and_inside_the_support_polygon(scheduled) -> None:
+    out, _ = scheduled
+    # a jump is a departure from the previous samples' straight-line continuation (second difference)
+    assert np.abs(np.diff(out["com"][:, :2], 2, axis=0)).max() < 1e-3
+    assert np.abs(np.diff(out["q"][:, 7:], 2, axis=0)).max() < 0.01
+    assert np.abs(np.diff(out["com"][:, :2], axis=0)).max() < 1.0 * 0.005  # no step faster than 1 m/s
+    p = GaitParams.from_yaml()
+    for k in range(len(out["com"])):
+        on = out["contact"][k] > 0.5
+        poly = convex_hull(
+            np.vstack(
+                [
+                    foot_corners(f[0], f[1], f[3], p.foot_length, p.foot_width)
+                    for f, o in zip(out["feet"][k], on, strict=True)
+                    if o
+                ]
+            )
+        )
+        assert points_in_convex_polygon(out["cart_zmp"][k][None], poly, 1e-9)[0], k
+
+
+def test_zero_command_stands_with_the_feet_together_then_walks_again(scheduled) -> None:
+    out, _ = scheduled
+    p = GaitParams.from_yaml()
+    k = 2790  # 3.45 s after the stop command
+    feet = out["feet"][k]
+    assert np.all(out["contact"][k] > 0.5)
+    assert abs(np.linalg.norm(feet[0, :2] - feet[1, :2]) - p.step_width) < 1e-9 and abs(feet[0, 3] - feet[1, 3]) < 1e-12
+    mid = 0.5 * (feet[0, :2] + feet[1, :2])
+    np.testing.assert_allclose(out["zmp"][k], mid, atol=1e-12)
+    assert np.linalg.norm(out["com"][k, :2] - mid) < 2e-3
+    assert np.all(out["contact"][2700:2800] > 0.5)  # standing
+    assert np.any(out["contact"][2800:3600] < 0.5)  # and walking again
+    assert np.linalg.norm(out["com"][3400, :2] - out["com"][2800, :2]) > 0.1
+
+
+def test_committed_footsteps_do_not_move(model) -> None:
+    p = GaitParams.from_yaml()
+    gen = OnlineGait(1, p, model, start_delay=0.8)
+    gen.reset(0, command=[0.19, 0.0, 0.0])
+    out = play(gen, 260)  # lift-off of the first step at 0.95 s = sample 190; mid-swing now
+    swing = int(np.flatnonzero(out["contact"][-1] < 0.5)[0])
+    target = gen.ph[0, 12:15].copy()
+    gen.set_command([0.0, 0.1, 0.4])
+    out2 = play_more(gen, 260, 400)
+    landed = out2["feet"][-1, swing]
+    np.testing.assert_allclose(landed[[0, 1, 3]], target, atol=1e-12)
+
+
+def play_more(gen: OnlineGait, k0: int, k1: int) -> dict[str, np.ndarray]:
+    out = {k: [] for k in NAMES}
+    for k in range(k0, k1):
+        for n in NAMES:
+            out[n].append(gen.sample(n, k)[0].copy())
+        gen.advance(1)
+    return {k: np.array(v) for k, v in out.items()}
+
+
+@pytest.mark.parametrize(
+    ("command", "match"),
+    [
+        ([np.nan, 0.0, 0.0], "NaN"),
+        ([0.1, 0.0], "shape"),
+        ([0.5, 0.0, 0.0], "vx = 0.5 m/s is out of range"),
+        ([0.0, 0.3, 0.0], "vy = 0.3 m/s is out of range"),
+        ([0.0, 0.0, 0.9], "wz = 0.9 rad/s is out of range"),
+        ([0.3, 0.0, 0.4], "outer foot"),
+    ],
+)
+def test_bad_commands_raise_naming_them(model, command, match) -> None:
+    gen = OnlineGait(2, GaitParams.from_yaml(), model)
+    with pytest.raises(ValueError, match=match):
+        gen.set_command(command)
