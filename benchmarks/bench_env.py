@@ -5,7 +5,8 @@
 Env steps per second and simulated seconds per wall second (steps/s × the env's dt: 0.02 s for
 Rh1Walk-v0 at 50 Hz, 0.015 s for Humanoid-v5), for a single env, a ``SyncVectorEnv`` of 8, and
 (Rh1Walk only) the native batched vector env of 64 and 256 robots; random actions throughout
-(episodes end and reset as they do), plus Rh1Walk's zero action (walking the reference).
+(episodes end and reset as they do), plus Rh1Walk's zero action (walking the reference); and
+Rh1Walk-v1 (online references): a fresh single env walking its commands and the native × 256.
 """
 
 from __future__ import annotations
@@ -82,6 +83,16 @@ def main() -> None:
         native[n] = run_vector(venv, T)
         rows.append((f"Rh1Walk-v0, native batched × {n}", native[n], native[n] * rh1_dt))
 
+    # Rh1Walk-v1: references made online, nothing prepared: the single env from its first episode on
+    v1 = gym.make("Rh1Walk-v1")
+    run_single(v1, 0.5)  # compiled kernels warm (their numba cache is on disk after the first run)
+    v1_single = run_single(gym.make("Rh1Walk-v1"), T, zero=True)
+    rows.append(("Rh1Walk-v1, single, zero action, fresh env", v1_single, v1_single * rh1_dt))
+    v1n = gym.make_vec("Rh1Walk-v1", num_envs=256, vectorization_mode="vector_entry_point")
+    run_vector(v1n, 1.0)
+    v1_256 = run_vector(v1n, T)
+    rows.append(("Rh1Walk-v1, native batched × 256", v1_256, v1_256 * rh1_dt))
+
     print(f"{os.cpu_count()} cores; {T:g} s per measurement; random actions unless stated")
     print(f"{'environment':<44}{'steps/s':>12}{'sim s / wall s':>16}")
     for name, sps, rt in rows:
@@ -91,6 +102,8 @@ def main() -> None:
     for n, sps in native.items():
         label = f"native batched × {n} Rh1Walk / Humanoid-v5 sync × 8"
         print(f"  {label:<46}{sps * rh1_dt / (hum8 * hum_dt):6.2f}×  (goal ≥ 10)")
+    print(f"  {'v1 native × 256 / v0 native × 256':<46}{v1_256 / native[256]:6.2f}×  (goal ≥ 0.7)")
+    print(f"  {'v1 single (fresh) / single Humanoid-v5':<46}{v1_single * rh1_dt / (hum * hum_dt):6.2f}×  (goal ≥ 1.5)")
 
 
 if __name__ == "__main__":
