@@ -15,6 +15,7 @@ Layout: ``q = [x, y, z, qx, qy, qz, qw, θ…]``, ``v = [v_local, ω_local, θ̇
 (Pinocchio's free-flyer). See ``docs/dynamics.md``.
 """
 
+from . import firstrun as _firstrun
 from .aba import aba
 from .configuration import difference, integrate, random_configuration
 from .contact import ConfigError, FloorParams
@@ -38,6 +39,8 @@ from .lagrangian import (
 from .model import Data, Geometry, Model, URDFError, load_model, load_model_from_string, rh1_model
 from .rnea import gravity_torques, nonlinear_effects, rnea
 from .simulator import BatchSimulator, SimConfig, SimulationDiverged, Simulator, kinetic_energy, momentum
+
+_firstrun.install()  # one line on stderr when a first run compiles (dynamics.firstrun)
 
 __all__ = [
     "BatchSimulator",

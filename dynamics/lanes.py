@@ -38,6 +38,7 @@ RK4 batches run the scalar kernels.
 
 from __future__ import annotations
 
+import ast
 import hashlib
 import importlib.util
 import math
@@ -167,8 +168,28 @@ def _sqrt(x: _E) -> _E:
 
 
 def _sel(cond: str, a, b) -> _E:
-    """``a if cond else b`` (a select after LLVM's if-conversion)."""
-    return _F.tmp(f"{_e(a)} if {cond} else {_e(b)}")
+    """``a if cond else b`` as a call of the generated module's ``sel`` (LLVM inlines it into a select).
+
+    A conditional expression would be two basic blocks and a phi in numba's IR, and numba's passes
+    (SSA reconstruction, rewrites, type inference) grow with the number of blocks: the calls halve
+    the compile time of the select-heavy kernels (joint torques, contact, commit) for the same
+    machine code."""
+    return _F.tmp(f"sel({_flat(cond)}, {_e(a)}, {_e(b)})")
+
+
+def _flat(cond: str) -> str:
+    """``cond`` without short-circuits: ``and``/``or`` of comparisons become ``&``/``|`` of the same
+    (side-effect free) comparisons, the same booleans without a basic block per operand."""
+
+    def gen(n: ast.AST) -> str:
+        if isinstance(n, ast.BoolOp):
+            op = " & " if isinstance(n.op, ast.And) else " | "
+            return op.join(f"({gen(v)})" for v in n.values)
+        if isinstance(n, ast.UnaryOp) and isinstance(n.op, ast.Not):
+            return f"not ({gen(n.operand)})"
+        return ast.unparse(n)
+
+    return gen(ast.parse(cond, mode="eval").body)
 
 
 class _Fn:
@@ -211,13 +232,18 @@ class _Fn:
         self.body.append(f"W[{slot * LC} + l] = {e}")
         self.loaded[slot] = e
 
-    def source(self) -> str:
+    def source(self, single: bool = False) -> str:
+        """The kernel's source; ``single``: for one robot (lane 0 only, straight-line code, no lane loop)."""
         lines = ["@njit(cache=True, fastmath=FM, error_model='numpy')", f"def {self.name}(W, P, nl):",
                  f'    """{self.doc}"""']
         lines += ["    " + s for s in self.pre]
         lines += ["    " + s for s in self.guard]
-        lines.append("    for l in range(nl):")
-        lines += ["        " + s for s in self.body] or ["        pass"]
+        if single:
+            lines.append("    l = 0")
+            lines += ["    " + s for s in self.body]
+        else:
+            lines.append("    for l in range(nl):")
+            lines += ["        " + s for s in self.body] or ["        pass"]
         return "\n".join(lines) + "\n"
 
 
@@ -264,8 +290,9 @@ class LaneProgram:
     """The generated source of one model and contact set, and its slot layout."""
 
     def __init__(self, model: Model, groups: np.ndarray, group_sphere: np.ndarray, cp_local: np.ndarray,
-                 cp_foot: np.ndarray) -> None:
+                 cp_foot: np.ndarray, single: bool = False) -> None:
         self.model = model
+        self.single = bool(single)  # one robot: kernels without the lane loop (lane 0 of the same layout)
         topo = model.topology
         self.nb = nb = model.nbodies
         self.nq, self.nv, self.nj = model.nq, model.nv, model.njoints
@@ -761,7 +788,8 @@ class LaneProgram:
             f"LC = {LC}",
             "",
         ]
-        out += [k.source() for k in self.kernels]
+        out.append(_SEL)
+        out += [k.source(self.single) for k in self.kernels]
         calls = "\n".join(f"        {n}(W, P, nl)" for n in pre + contacts)
         others = self.others
         if others:
@@ -893,6 +921,13 @@ def run_parallel(WS, P, n_sub, states, tau_seq, target_seq, push, push_time, sim
         return "\n".join(out) + "\n"
 
 
+_SEL = '''
+@njit(cache=True, fastmath=FM, error_model='numpy')
+def sel(c, a, b):
+    """a if c else b (a select once LLVM inlines it)."""
+    return a if c else b
+'''
+
 _CONTACT_SCALAR = '''
 @njit(cache=True, fastmath=FM, error_model='numpy')
 def contact_scalar(W, P, nl, g):
@@ -990,9 +1025,101 @@ def kernel_dir() -> Path:
 
 _LOADED: dict[str, object] = {}
 
+# Argument types of the kernels as run_block calls them (the cache entries the workers write).
+_SIG_KERNEL = "(float64[::1], float64[::1], int64)"
+_SIG_CONTACT = "(float64[::1], float64[::1], int64, int64)"
+_SIG_PUSH = "(float64[::1], float64[:, :, ::1], int64, int64)"
+_SECONDS_PER_LINE = 0.0035  # compile time per generated line, one core of the 2-core machine of the docs
+
+_WORKER = """
+import importlib.util, sys
+path, name, jobs = sys.argv[1], sys.argv[2], sys.argv[3:]
+spec = importlib.util.spec_from_file_location(name, path)
+mod = importlib.util.module_from_spec(spec)
+sys.modules[name] = mod
+spec.loader.exec_module(mod)
+from numba.core.sigutils import normalize_signature
+for job in jobs:
+    fn, sig = job.split("=", 1)
+    getattr(mod, fn).compile(tuple(normalize_signature(sig)[0]))  # types, as the cache index keys them
+    print(fn, flush=True)
+"""
+
+
+def compile_jobs() -> int:
+    """Processes that compile a new program's kernels together: ``$RH1_WALK_COMPILE_JOBS``, else the
+    CPU count (at most 4); 1 compiles them in this process alone."""
+    env = os.environ.get("RH1_WALK_COMPILE_JOBS")
+    try:
+        n = int(env) if env else min(os.cpu_count() or 1, 4)
+    except ValueError:
+        n = 1
+    return max(1, n)
+
+
+def _is_cached(disp) -> bool:
+    """Whether numba's cache holds an index for the dispatcher (wherever NUMBA_CACHE_DIR puts it)."""
+    try:
+        return bool(disp._cache._cache_file._load_index())  # {} without an index for this source
+    except Exception:  # a numba without these internals, an unreadable index: assume a first run
+        return False
+
+
+def _compile_kernels(mod, prog: LaneProgram, path: Path, name: str) -> None:
+    """Compile the kernels of a new program (a first run) in ``compile_jobs()`` processes, with a
+    progress line on stderr; run_block then links them from numba's cache.
+
+    Each kernel is an ordinary ``cache=True`` function: a worker writes its machine code to the
+    cache and the linking compile of run_block loads it from there. If a worker fails, run_block
+    compiles what is missing itself (slower, same result)."""
+    import subprocess
+
+    from .firstrun import progress
+
+    jobs = [(k.name, _SIG_KERNEL, len(k.body) + len(k.pre) + len(k.guard)) for k in prog.kernels]
+    if prog.others:
+        jobs.append(("contact_scalar", _SIG_CONTACT, 80))
+    jobs.append(("push_block", _SIG_PUSH, 30))
+    n = min(compile_jobs(), len(jobs))
+    shares: list[list[tuple[str, str, int]]] = [[] for _ in range(n)]
+    load = [0] * n
+    for job in sorted(jobs, key=lambda j: -j[2]):  # longest first, to the least loaded share
+        i = load.index(min(load))
+        shares[i].append(job)
+        load[i] += job[2]
+    eta = _SECONDS_PER_LINE * max(load) + (3.0 if n > 1 else 0.0) + 5.0
+    bar = progress("the substep kernels for this model", len(jobs), eta)
+    workers = []
+    for share in shares[1:]:
+        try:
+            w = subprocess.Popen([sys.executable, "-c", _WORKER, str(path), name, *(f"{f}={s}" for f, s, _ in share)],
+                                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        except OSError:
+            shares[0] += share  # no processes here: compile that share too
+            continue
+        workers.append(w)
+        bar.watch(w.stdout)
+    try:
+        from numba.core.sigutils import normalize_signature
+
+        for fn, sig, _ in shares[0]:
+            # argument types, not the string: numba's cache index is keyed by what compile() is given
+            getattr(mod, fn).compile(tuple(normalize_signature(sig)[0]))
+            bar.advance()
+        for w in workers:
+            w.wait()
+    finally:
+        for w in workers:
+            if w.poll() is None:
+                w.kill()
+        bar.close()
+
 
 def load_program(prog: LaneProgram):
-    """The compiled module of ``prog`` (written to the kernel cache by the hash of its source)."""
+    """The compiled module of ``prog`` (written to the kernel cache by the hash of its source).
+
+    On a first run (nothing in numba's cache for it) the kernels are compiled in parallel processes
+    (:func:`compile_jobs`) with a progress line, before the first call links them."""
     src = prog.source()
     key = hashlib.sha1(src.encode()).hexdigest()[:16]
     mod = _LOADED.get(key)
@@ -1009,14 +1136,13 @@ def load_program(prog: LaneProgram):
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(src)
         os.replace(tmp, path)
-    if not any((d / "__pycache__").glob(f"lanes_{key}.run_block-*.nbi")):
-        print(f"rh1-walk: compiling the SIMD substep kernels for this model into {d} (once; about a minute)",
-              file=sys.stderr)
     name = f"rh1_lanes_{key}"
     spec = importlib.util.spec_from_file_location(name, path)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
     spec.loader.exec_module(mod)
+    if not _is_cached(mod.run_block):
+        _compile_kernels(mod, prog, path, name)
     _LOADED[key] = mod
     return mod
 
@@ -1025,16 +1151,20 @@ _PROGRAMS: dict[bytes, tuple[object, int]] = {}
 
 
 def program_for(model: Model, groups: np.ndarray, group_sphere: np.ndarray, cp_local: np.ndarray,
-                cp_foot: np.ndarray) -> tuple[object, int]:
-    """(compiled module, n_slots) for a model and contact set, generated once per process."""
-    h = hashlib.sha1()
+                cp_foot: np.ndarray, single: bool = False) -> tuple[object, int]:
+    """(compiled module, n_slots) for a model and contact set, generated once per process.
+
+    ``single``: the program for one robot (:class:`~dynamics.simulator.Simulator`): the same
+    layout and operations, lane 0 only, without the lane loops, so that it compiles in far less
+    time (no vector bodies and remainders); its numbers are those of any lane of a batch."""
+    h = hashlib.sha1(b"single" if single else b"lanes")
     for a in (model.topology, model.body_kin, model.gravity, groups, group_sphere, cp_local, cp_foot):
         h.update(np.ascontiguousarray(a).tobytes())
         h.update(str(np.shape(a)).encode())
     key = h.digest()
     hit = _PROGRAMS.get(key)
     if hit is None:
-        prog = LaneProgram(model, groups, group_sphere, cp_local, cp_foot)
+        prog = LaneProgram(model, groups, group_sphere, cp_local, cp_foot, single)
         hit = _PROGRAMS[key] = (load_program(prog), prog.n_slots)
     return hit
 

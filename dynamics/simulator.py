@@ -809,7 +809,8 @@ class BatchSimulator:
     With the Euler integrator and ``simd=True`` (the default) the substeps run in the
     generated lane kernels of :mod:`dynamics.lanes`: eight robots per block in SIMD
     lanes, blocks across cores (``prange``), compiled once per model and contact set
-    (about a minute, then cached on disk). ``simd=False`` (and RK4) runs the scalar
+    (then cached on disk; a batch of one robot gets the program without lane loops, which
+    compiles in half the time). ``simd=False`` (and RK4) runs the scalar
     kernels of this module, one robot per loop iteration; the two agree to rounding.
     """
 
@@ -1111,7 +1112,7 @@ class BatchSimulator:
         """The generated SIMD substep module for this model and contact set (:mod:`dynamics.lanes`)."""
         if self._lanes is None:
             self._lanes, n_slots = program_for(self.model, self._groups, self._group_sphere, self._cp_local,
-                                               self._cp_foot)
+                                               self._cp_foot, single=self.num_robots == 1)
             self._lane_work = np.zeros(((self.num_robots + LC - 1) // LC, n_slots * LC))
         return self._lanes
 
@@ -1120,10 +1121,14 @@ class BatchSimulator:
         mod = self._lane_kernels()
         ws = self._lane_work
         P = pack_params(self.dt, self.config.max_speed, self._floor, self.jparams)
-        parallel = self.parallel and ws.shape[0] > 1
-        run = mod.run_parallel if parallel else mod.run_serial
-        run(ws, P, n_substeps, self.states, tau_seq, target_seq, self.push_wrench, self.push_time, self.time,
-            self.applied_torque, self.status)
+        args = (ws, P, n_substeps, self.states, tau_seq, target_seq, self.push_wrench, self.push_time, self.time,
+                self.applied_torque, self.status)
+        if ws.shape[0] == 1:  # one block: run_block itself (compiling run_serial would re-link the program)
+            mod.run_block(0, *args)
+        elif self.parallel:
+            mod.run_parallel(*args)
+        else:
+            mod.run_serial(*args)
         if self.num_robots == 1:
             self._report_one(0)
         else:

@@ -24,7 +24,7 @@ def _eval_sincos(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     f.store(1, s)
     f.store(2, c)
     src = "\n".join(line for line in f.source().splitlines() if not line.startswith("@njit"))
-    ns = {"np": np, "math": math}
+    ns = {"np": np, "math": math, "sel": lambda c, a, b: a if c else b}  # the generated module's sel
     exec(src, ns)  # our own generated source
     n = x.size
     out_s, out_c = np.empty(n), np.empty(n)
