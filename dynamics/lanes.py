@@ -168,13 +168,22 @@ def _sqrt(x: _E) -> _E:
 
 
 def _sel(cond: str, a, b) -> _E:
-    """``a if cond else b`` as a call of the generated module's ``sel`` (LLVM inlines it into a select).
+    """``a if cond else b``; in the single-robot program a call of the generated module's ``sel``
+    (LLVM inlines it into a select).
 
     A conditional expression would be two basic blocks and a phi in numba's IR, and numba's passes
     (SSA reconstruction, rewrites, type inference) grow with the number of blocks: the calls halve
     the compile time of the select-heavy kernels (joint torques, contact, commit) for the same
     machine code."""
-    return _F.tmp(f"sel({_flat(cond)}, {_e(a)}, {_e(b)})")
+    if _SELECT_CALLS:
+        return _F.tmp(f"sel({_flat(cond)}, {_e(a)}, {_e(b)})")
+    return _F.tmp(f"{_e(a)} if {cond} else {_e(b)}")
+
+
+# The single-robot program writes selects as sel() calls (fast to compile, no loop to vectorize);
+# the lane programs keep conditional expressions: their kernels are optimized (and vectorized)
+# before sel would be inlined, and measured 10-15 % slower with the calls.
+_SELECT_CALLS = False
 
 
 def _flat(cond: str) -> str:
@@ -392,6 +401,14 @@ class LaneProgram:
 
     # -- the stages ---------------------------------------------------------------------
     def _generate(self) -> None:
+        global _SELECT_CALLS
+        _SELECT_CALLS = self.single
+        try:
+            self._stages()
+        finally:
+            _SELECT_CALLS = False
+
+    def _stages(self) -> None:
         self._joint_torques()
         self._pass1_base()
         for i in range(1, self.nb):
@@ -788,7 +805,8 @@ class LaneProgram:
             f"LC = {LC}",
             "",
         ]
-        out.append(_SEL)
+        if self.single:
+            out.append(_SEL)
         out += [k.source(self.single) for k in self.kernels]
         calls = "\n".join(f"        {n}(W, P, nl)" for n in pre + contacts)
         others = self.others
