@@ -1,7 +1,8 @@
 """The ``rh1`` command: the scripted ZMP walk as a Rerun recording, and replays of policies.
 
-    rh1 demo                       # the scripted walk, headless: runs/demo/episode.rrd + the two figures
+    rh1 demo                       # Rh1Walk-v1 walking a command schedule: runs/demo/episode.rrd + velocity.png
     rh1 demo --sink spawn          # the same, straight into a Rerun viewer
+    rh1 demo --fixed-gait          # the scripted controller on one precomputed 20-step gait + the two figures
     rh1 view --policy scripted     # Rh1Walk-v0 episodes of a policy, recorded to runs/view/
     rh1 view --policy runs/ppo/best_model.zip --episodes 3 --seed 7
     rh1 train --config configs/ppo/residual.yaml   # PPO baseline into runs/residual/
@@ -43,6 +44,8 @@ class Progress:
 
 
 def _demo(args: argparse.Namespace) -> int:
+    if not args.fixed_gait:
+        return _demo_commands(args)
     import dynamics as dyn
     from agents.scripted import ScriptedZMPController, evaluate_walk
     from agents.walk import plot_reaction_forces, plot_zmp_cog
@@ -81,6 +84,70 @@ def _demo(args: argparse.Namespace) -> int:
         print(f"  serving at {where} (web viewer started); Ctrl-C to stop")
         _wait()
     return 1 if met.fell else 0
+
+
+DEMO_SCHEDULE = (  # (start s, vx m/s, vy m/s, ωz rad/s): forward, turn, side-step, stop, walk again
+    (0.0, 0.19, 0.0, 0.0),
+    (6.0, 0.15, 0.0, 0.3),
+    (11.0, 0.0, 0.08, 0.0),
+    (15.0, 0.0, 0.0, 0.0),
+    (18.0, 0.19, 0.0, 0.0),
+)
+
+
+def _demo_commands(args: argparse.Namespace) -> int:
+    """The scripted policy walking a command schedule on Rh1Walk-v1, recorded for Rerun, with a figure of
+    the commanded against the measured velocity."""
+    import gymnasium as gym
+
+    import rh1_env  # noqa: F401  (registers Rh1Walk-v1)
+    from agents.scripted import ScriptedPolicy
+    from agents.walk import plot_velocity
+    from rh1_env.recorder import EnvRecording
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    steps = round(args.seconds * 50)
+    env = gym.make("Rh1Walk-v1", max_episode_steps=steps + 1)
+    rec = EnvRecording(out / "episode.rrd" if args.sink == "file" else None, sink=args.sink,
+                       contact_points=args.contact_points)
+    policy = ScriptedPolicy(env)
+    schedule = [(round(t0 * 50), c) for t0, *c in DEMO_SCHEDULE]
+    obs, info = env.reset(seed=args.seed, options={"command": schedule[0][1]})
+    rec.start(env, info)
+    log = {"t": [], "command": [], "velocity": []}
+    bar = Progress("walking the command schedule")
+    fell = False
+    t0 = time.perf_counter()
+    for k in range(steps):
+        for start, c in schedule:
+            if k == start and k > 0:
+                env.unwrapped.set_command(c)
+        obs, r, term, _, info = env.step(policy(obs))
+        rec.step(env, r, info)
+        log["t"].append(info["time"])
+        log["command"].append(info["command"])
+        log["velocity"].append(info["velocity"])
+        bar(k + 1, steps)
+        if term:
+            fell = True
+            bar(steps, steps)
+            break
+    wall = time.perf_counter() - t0
+    rec.flush()
+    log = {k: np.array(v) for k, v in log.items()}
+    plot_velocity(log, out / "velocity.png")
+    q = env.unwrapped.core.sim.q[0]
+    status = f"FELL at {log['t'][-1]:.1f} s" if fell else "no fall"
+    print(f"scripted policy on Rh1Walk-v1, command schedule (forward, turn, side-step, stop, walk again): "
+          f"{status}, at x = {q[0]:.2f} m, y = {q[1]:.2f} m")
+    print(f"  {log['t'][-1]:.1f} s simulated in {wall:.2f} s; figure: {out / 'velocity.png'}")
+    if args.sink == "file":
+        where = rec.written[-1]
+        print(f"  recording: {where}\n  open it with:  rerun {where}")
+    elif args.sink == "serve":
+        _wait()
+    return 1 if fell else 0
 
 
 def _wait() -> None:  # pragma: no cover - interactive
@@ -249,11 +316,16 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     d = sub.add_parser(
         "demo",
-        help="the scripted ZMP walk: a Rerun recording, the two figures and its numbers",
-        description="Generate a ZMP preview-control gait, walk it with the scripted controller on the "
-        "simulated Rh-1 and record it (headless by default).",
+        help="the scripted walk of a command schedule (or of one fixed gait): a Rerun recording, figures, numbers",
+        description="Walk a command schedule (forward at 0.19 m/s, turn, side-step, stop, walk again) on "
+        "Rh1Walk-v1 with the scripted policy, or with --fixed-gait one ZMP preview-control gait with the scripted "
+        "controller, and record it (headless by default).",
     )
-    d.add_argument("--steps", type=int, default=20, help="number of steps (default 20)")
+    d.add_argument("--fixed-gait", action="store_true",
+                   help="the scripted ZMP controller on one precomputed gait (v0) instead of the command schedule")
+    d.add_argument("--seconds", type=float, default=24.0, help="length of the command schedule (default 24 s)")
+    d.add_argument("--seed", type=int, default=0, help="seed of the command demo's reset noise (default 0)")
+    d.add_argument("--steps", type=int, default=20, help="--fixed-gait: number of steps (default 20)")
     d.add_argument("--turn-deg", type=float, default=0.0, help="total turn over the walk, degrees (default 0)")
     d.add_argument("--gait", type=Path, default=None, help="gait YAML (default configs/gait.yaml)")
     d.add_argument("--out", type=Path, default=Path("runs/demo"), help="output folder (default runs/demo)")

@@ -237,11 +237,11 @@ class ScriptedPolicy:
 
     @staticmethod
     def default_gains_v1() -> ScriptedGains:
-        """The gains on ``Rh1Walk-v1``: a weaker COG term and a stronger ZMP term than v0's (its online
-        reference has no multibody second stage, so its COG and ZMP disagree by ≈ 2 cm RMS and the ZMP
-        term must win), and a slower filter (leak 6/s). Chosen on seeds 100–139 (40 episodes each):
-        v0's gains fell in 33 episodes, these in 0 (``docs/gait.md``)."""
-        return ScriptedGains(k_com=0.3, k_zmp=0.5, leak=6.0)
+        """The gains on ``Rh1Walk-v1`` (k_com 0.4, k_zmp 0.5, leak 4/s): its online reference has no
+        multibody second stage, so its COG and ZMP targets disagree by ≈ 2 cm RMS and a slower, more
+        ZMP-weighted stabiliser holds better. Chosen on seeds 100–299 (200 episodes, ``docs/gait.md``):
+        0 falls, against 17 in 80 with v0's gains; the held-out table uses seeds 1000–1199."""
+        return ScriptedGains(k_com=0.4, k_zmp=0.5, leak=4.0)
 
     def __init__(self, env, gains: ScriptedGains | None = None) -> None:
         core = env.unwrapped.core if hasattr(env, "unwrapped") and hasattr(env.unwrapped, "core") else env.core

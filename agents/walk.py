@@ -87,6 +87,36 @@ def plot_reaction_forces(log: dict, mass: float, path: Path) -> None:
     plt.close(fig)
 
 
+def plot_velocity(log: dict, path: Path, window: float = 1.7) -> None:
+    """Commanded against measured velocity of a commanded walk: ``log`` holds ``t`` (T,), ``command``
+    and ``velocity`` (T, 3) (vx, vy, ωz, heading frame). The measured values are shown per control
+    step (light) and averaged over one stride (``window`` s, two steps: the sway from foot to foot
+    averages out)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t, c, v = log["t"], log["command"], log["velocity"]
+    w = max(1, round(window / float(np.median(np.diff(t))))) if len(t) > 1 else 1
+    kernel = np.ones(w) / w
+    fig, axes = plt.subplots(3, 1, figsize=(12, 6.4), sharex=True)
+    for j, (ax, name, unit, col) in enumerate(zip(axes, ("vx", "vy", "ωz"), ("m/s", "m/s", "rad/s"),
+                                                  ("tab:blue", "tab:green", "tab:red"), strict=True)):
+        ax.plot(t, v[:, j], color=col, lw=0.6, alpha=0.3, label=f"measured {name}, per step")
+        if len(t) >= w:
+            ax.plot(t[w - 1 :], np.convolve(v[:, j], kernel, mode="valid"), color=col, lw=1.6,
+                    label=f"measured {name}, {window:g} s mean")
+        ax.plot(t, c[:, j], color="k", lw=1.2, ls="--", label=f"commanded {name}")
+        ax.set_ylabel(f"{name} ({unit})")
+        ax.legend(loc="upper right", fontsize=7, ncol=3)
+    axes[-1].set_xlabel("time (s)")
+    axes[0].set_title("Rh1Walk-v1, scripted policy: commanded and measured velocity (heading frame)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Play the scripted ZMP walk on the simulated Rh-1 and plot it.")
     ap.add_argument("--steps", type=int, default=20, help="steps of the straight walk (default 20)")

@@ -36,6 +36,7 @@ def observe_reward_v1_kernel(
     r_phase,
     r_steps,
     stride_phase,
+    r_mbz,
     cmd,
     prev_com,
     applied,
@@ -89,7 +90,7 @@ def observe_reward_v1_kernel(
         for j in range(nj):
             o[j] = st[7 + j]
             o[21 + j] = st[nq + 6 + j]
-            o[82 + j] = r_q[i, ki, 7 + j]
+            o[84 + j] = r_q[i, ki, 7 + j]
         o[42] = -r20
         o[43] = -r21
         o[44] = -r22
@@ -122,6 +123,7 @@ def observe_reward_v1_kernel(
         o[74], o[75] = _rel(r_zmp[i, ki, 0], r_zmp[i, ki, 1], ox, oy, c, s)
         for a in range(na):
             o[76 + 2 * a], o[77 + 2 * a] = _rel(r_ahead[i, ki, a, 0], r_ahead[i, ki, a, 1], ox, oy, c, s)
+        o[82], o[83] = _rel(r_mbz[i, ki, 0], r_mbz[i, ki, 1], ox, oy, c, s)
         # measured velocity: COG over the control period, in the pelvis heading frame; yaw rate (world z)
         hy = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
         ch, sh = math.cos(hy), math.sin(hy)

@@ -38,6 +38,7 @@ OBS_LAYOUT_V1: tuple[tuple[str, int, str], ...] = (
     ("ref_com", 2, "reference COG (x, y) now, stance-sole frame"),
     ("ref_com_vel", 2, "reference COG velocity (x, y) now, stance-sole axes (m/s)"),
     ("ref_zmp_ahead", 8, "reference ZMP (x, y) now and at +0.1, +0.2, +0.4 s (as planned now), stance-sole frame"),
+    ("ref_zmp_motion", 2, "ZMP the reference motion itself makes (multibody, its inverse dynamics) now, stance frame"),
     ("ref_joint_pos", 21, "reference joint angles now (rad)"),
 )
 OBS_SIZE_V1 = sum(n for _, n, _ in OBS_LAYOUT_V1)
@@ -257,6 +258,7 @@ class CommandCore:
             R["phase"],
             R["steps"],
             R["stride"][self._rows, slot],
+            R["mb_zmp"],
             self.gen.command,
             self.prev_com,
             self.sim.applied_torque,
@@ -287,6 +289,7 @@ class CommandCore:
                 "velocity": self.velocity.copy(),
                 "zmp_ref": R["zmp"][self._rows, slot].copy(),
                 "com_ref": R["com"][self._rows, slot].copy(),
+                "footsteps": self._footsteps(slot),
                 "tilt": self._tilt.copy(),
                 "fallen": self._fallen.copy(),
                 "diverged": diverged.copy(),
@@ -298,6 +301,23 @@ class CommandCore:
         )
         truncated = np.zeros(N, dtype=bool)
         return self._obs.copy(), self._reward.copy(), self._terminated.copy(), truncated, info
+
+    def _footsteps(self, slot: NDArray) -> Array:
+        """(N, 4, 4) rows (x, y, yaw, side): the two footholds now (side 0 left, 1 right; a swinging foot at
+        its committed target) and the next two footsteps to be placed (side 2)."""
+        R = self.gen.rings
+        out = np.zeros((self.num_envs, 4, 4))
+        feet = R["feet"][self._rows, slot]
+        out[:, :2, :2] = feet[:, :, :2]
+        out[:, :2, 2] = feet[:, :, 3]
+        out[:, 0, 3], out[:, 1, 3] = 0.0, 1.0
+        steps = R["steps"][self._rows, slot]
+        swing = R["contact"][self._rows, slot] < 0.5  # (N, 2): a swinging foot is shown at its target
+        for f in range(2):
+            out[swing[:, f], f, :3] = steps[swing[:, f], 0]
+        out[:, 2:, :3] = steps
+        out[:, 2:, 3] = 2.0
+        return out
 
     def support_polygon_ok(self) -> NDArray:
         """(N,) whether each robot's reference cart-table ZMP lies in its reference support polygon now."""

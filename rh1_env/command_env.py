@@ -18,7 +18,7 @@ generated or cached at reset.
 
 ## Observation space
 
-``Box(-inf, inf, (103,), float32)``; ``env.unwrapped.observation_structure`` maps names to slices.
+``Box(-inf, inf, (105,), float32)``; ``env.unwrapped.observation_structure`` maps names to slices.
 
 | index | name | meaning |
 |---|---|---|
@@ -37,7 +37,8 @@ generated or cached at reset.
 | 70–71 | ref_com | reference COG (x, y) now, stance frame |
 | 72–73 | ref_com_vel | reference COG velocity now, stance axes |
 | 74–81 | ref_zmp_ahead | reference ZMP now and at +0.1, +0.2, +0.4 s as planned now, stance frame |
-| 82–102 | ref_joint_pos | reference joint angles now |
+| 82–83 | ref_zmp_motion | the ZMP the reference motion itself makes (multibody, its inverse dynamics), stance frame |
+| 84–104 | ref_joint_pos | reference joint angles now |
 
 The stance sole is the reference's support foot (in double support the next one; standing, the left).
 
@@ -86,7 +87,7 @@ measured velocity in ``plots/velocity``).
 
 ## Version history
 
-* v1: velocity commands, online references, 20 s episodes, observation with the command (103 numbers),
+* v1: velocity commands, online references, 20 s episodes, observation with the command (105 numbers),
   velocity and yaw-rate rewards.
 * v0: one precomputed 8-step gait per episode (``rh1_env.walk_env``).
 """
@@ -159,9 +160,10 @@ class Rh1WalkV1Env(gym.Env):
         command = None if options is None else options.get("command")
         self.core.reset_robot(0, self.np_random, command)
         obs, _, _, _, info = self.core.evaluate()
+        info = {k: info[k][0] for k in ("command", "velocity", "zmp_ref", "com_ref", "footsteps")} | {"time": 0.0}
         if self._recording is not None:
-            self._recording.start(self)
-        return obs[0].astype(np.float32), {"command": info["command"][0], "time": 0.0}
+            self._recording.start(self, info)
+        return obs[0].astype(np.float32), info
 
     def step(self, action):
         a = check_action(action, self.action_space.shape)

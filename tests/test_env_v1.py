@@ -16,7 +16,7 @@ from rh1_env.core import EnvConfigError
 def test_registered_spaces_and_observation_table() -> None:
     env = gym.make("Rh1Walk-v1")
     assert env.spec.max_episode_steps == 1000
-    assert env.observation_space.shape == (OBS_SIZE_V1,) == (103,)
+    assert env.observation_space.shape == (OBS_SIZE_V1,) == (105,)
     s = env.unwrapped.observation_structure
     assert sum(sl.stop - sl.start for sl in s.values()) == OBS_SIZE_V1 and list(s) == [n for n, _, _ in OBS_LAYOUT_V1]
     obs, info = env.reset(seed=0, options={"command": [0.19, 0.0, 0.1]})

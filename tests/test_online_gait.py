@@ -15,7 +15,7 @@ from rh1_env.gait.legik import LegGeometry, legs_com, solve_legs
 from rh1_env.gait.online import OnlineGait
 from rh1_env.gait.reference import generate_reference
 
-NAMES = ("com", "zmp", "cart_zmp", "feet", "contact", "q", "tau")
+NAMES = ("com", "zmp", "cart_zmp", "feet", "contact", "q", "tau", "mb_zmp")
 
 
 def play(gen: OnlineGait, samples: int, schedule: dict[int, list] | None = None) -> dict[str, np.ndarray]:
@@ -113,10 +113,18 @@ def test_feedforward_is_the_contact_consistent_inverse_dynamics(model) -> None:
     switch = np.flatnonzero(np.any(np.diff(ref.contact[:K], axis=0), axis=1))
     far = np.ones(K, dtype=bool)
     far[:20] = False
+    far[-3:] = False  # configuration_rates is one-sided at the end of the samples
     for s in switch:
         far[max(s - 6, 0) : s + 7] = False
     err = np.abs(out["tau"][far] - ff[far]).max()
     assert err < 0.5, err  # N·m, of torques up to ~60 N·m
+    # the reference motion's own ZMP: reference.multibody_zmp (RNEA in Python) on the online samples
+    from rh1_env.gait.reference import configuration_rates, multibody_zmp
+
+    v, a = configuration_rates(model, out["q"], p.dt)
+    mb = multibody_zmp(model, out["q"], v, a)
+    assert np.abs(out["mb_zmp"][far] - mb[far]).max() < 2e-3
+    assert 0.005 < np.sqrt(np.mean(np.sum((mb[far] - out["zmp"][far]) ** 2, axis=1))) < 0.05  # ≈ 2 cm off the plan
 
 
 SCHEDULE = {

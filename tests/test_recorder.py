@@ -166,11 +166,18 @@ def test_bad_arguments_are_named() -> None:
 def test_cli_demo_and_view(tmp_path, capsys) -> None:
     from agents.cli import main
 
-    assert main(["demo", "--steps", "2", "--out", str(tmp_path / "demo")]) == 0
+    assert main(["demo", "--fixed-gait", "--steps", "2", "--out", str(tmp_path / "demo")]) == 0
     out = capsys.readouterr().out
     assert "no fall" in out and "rerun " in out
     for f in ("episode.rrd", "zmp_cog.png", "reaction_forces.png"):
         assert (tmp_path / "demo" / f).stat().st_size > 0
+    # the default demo: the command schedule on Rh1Walk-v1; its recording holds commanded and measured velocity
+    assert main(["demo", "--seconds", "7", "--out", str(tmp_path / "cmd")]) == 0
+    out = capsys.readouterr().out
+    assert "command schedule" in out and "no fall" in out
+    assert (tmp_path / "cmd" / "velocity.png").stat().st_size > 10_000
+    counts = read(tmp_path / "cmd" / "episode.rrd")[0]
+    assert counts["/plots/velocity"] >= 300 and counts["/world/cog"] >= 300
     assert main(["view", "--policy", "random", "--episodes", "1", "--out", str(tmp_path / "view")]) == 0
     assert read(tmp_path / "view" / "episode_000.rrd")[0]["/world/cog"] >= 2
     with pytest.raises(SystemExit):

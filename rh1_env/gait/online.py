@@ -14,8 +14,8 @@ makes the same pattern causally, one 5 ms sample at a time, from a velocity comm
    trailing foot's (so the feet never come closer than ``step_width``), T the step period. When
    a step would exceed ``max_step_length``, ``max_side_step`` or ``max_turn_per_step`` at the
    configured period, the period is shortened (single support down to ``min_t_single``).
-   The planner follows the command through a rate limit (``command_rate``: 0.5 m/s², 0.5 m/s²,
-   1 rad/s²), so that a sudden change of the plan does not make the preview controller jerk the
+   The planner follows the command through a rate limit (``command_rate``: 1 m/s², 1 m/s²,
+   2 rad/s²), so that a sudden change of the plan does not make the preview controller jerk the
    COG (a stop from 0.19 m/s otherwise threw the cart-table ZMP out of the stance foot for 25 ms).
    A zero command makes the next step a closing step (the swing foot lands beside the stance
    foot, as the batch planner's last step) and the ZMP then returns to mid-feet: the robot
@@ -740,8 +740,10 @@ def advance_kernel(
     r_tau,
     r_steps,
     r_stride,
+    r_mbz,
 ):
-    """Make ``n_samples`` more samples for each robot in ``robots`` (prange), torques included."""
+    """Make ``n_samples`` more samples for each robot in ``robots`` (prange), torques and the reference
+    motion's own (multibody) ZMP included."""
     nb = topology.shape[0]
     nv = r_q.shape[2] - 1
     nj = r_tau.shape[2]
@@ -863,6 +865,16 @@ def advance_kernel(
                 b,
                 tau,
             )
+            # the multibody ZMP of the reference motion: RNEA's base wrench b[:6] (base frame) moved to the
+            # world (``reference.multibody_zmp``); the pelvis is level, R = Rz(ψ)
+            qm = r_q[i, ms]
+            psi = 2.0 * math.atan2(qm[5], qm[6])
+            cp, sp = math.cos(psi), math.sin(psi)
+            fx, fy, fz = cp * b[0] - sp * b[1], sp * b[0] + cp * b[1], b[2]
+            tx = cp * b[3] - sp * b[4] + (qm[1] * fz - qm[2] * fy)
+            ty = sp * b[3] + cp * b[4] + (qm[2] * fx - qm[0] * fz)
+            r_mbz[i, ms, 0] = -ty / fz
+            r_mbz[i, ms, 1] = tx / fz
             prev = int(st_all[i, S_FFK])
             for j in range(nj):
                 r_tau[i, ms, j] = tau[j]
@@ -873,6 +885,8 @@ def advance_kernel(
                     f = (mm - prev) / span
                     for j in range(nj):
                         r_tau[i, mm % RING, j] = r_tau[i, ps, j] + f * (tau[j] - r_tau[i, ps, j])
+                    for c in range(2):
+                        r_mbz[i, mm % RING, c] = r_mbz[i, ps, c] + f * (r_mbz[i, ms, c] - r_mbz[i, ps, c])
             st_all[i, S_FFK] = m
 
 
@@ -897,7 +911,7 @@ class OnlineGait:
         lead: int = 8,
         ff_stride: int = 4,
         ik_iterations: int = 1,
-        command_rate: tuple[float, float, float] = (0.5, 0.5, 1.0),
+        command_rate: tuple[float, float, float] = (1.0, 1.0, 2.0),
     ) -> None:
         self.params = p = GaitParams.from_yaml() if params is None else params
         self.model = m = dyn.rh1_model() if model is None else model
@@ -959,6 +973,7 @@ class OnlineGait:
             "tau": np.zeros((N, R, nj)),
             "steps": np.zeros((N, R, 2, 3)),
             "stride": np.zeros((N, R)),
+            "mb_zmp": np.zeros((N, R, 2)),
         }
         self._all = np.arange(N, dtype=np.int64)
         self._fid = (m.frame_id("l_sole"), m.frame_id("r_sole"))
@@ -1140,6 +1155,7 @@ class OnlineGait:
             r["tau"],
             r["steps"],
             r["stride"],
+            r["mb_zmp"],
         )
         if np.any(self.st[robots, S_BAD] > 0):
             bad = robots[self.st[robots, S_BAD] > 0]
