@@ -109,6 +109,7 @@ def _demo_commands(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     steps = round(args.seconds * 50)
     env = gym.make("Rh1Walk-v1", max_episode_steps=steps + 1)
+    env.unwrapped.core.footsteps_in_info = True
     rec = EnvRecording(out / "episode.rrd" if args.sink == "file" else None, sink=args.sink,
                        contact_points=args.contact_points)
     policy = ScriptedPolicy(env)

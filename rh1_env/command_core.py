@@ -9,6 +9,8 @@ of the robots, so nothing is generated at reset and nothing is cached.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -100,11 +102,14 @@ class CommandCore:
         self._cmd_rng: list[np.random.Generator | None] = [None] * N
         self._next_cmd = np.full(N, np.inf)
         self.hold = np.zeros(N, dtype=bool)  # a command set by hand: no redraws until the next reset
+        self._tick = 0  # control steps since construction
+        self._soonest = -math.inf
         self._push_rng: list[np.random.Generator | None] = [None] * N
         self._next_push = np.full(N, np.inf)
         self.pushes = np.zeros(N, dtype=np.int64)
         self._rows = np.arange(N)
         self._ahead = np.array(AHEAD)
+        self.footsteps_in_info = True
 
     # -- commands -----------------------------------------------------------------------------------------
     def _check_command_ranges(self) -> None:
@@ -140,18 +145,28 @@ class CommandCore:
         idx = self._rows if robots is None else np.atleast_1d(np.asarray(robots, dtype=np.int64))
         self.gen.set_command(command, idx)
         self.hold[idx] = hold
+        self._update_soonest()
 
     @property
     def command(self) -> Array:
         return self.gen.command
 
     def _commands_due(self) -> None:
+        if self._soonest > self._tick:  # nothing due anywhere (the common case: one comparison)
+            return
         due = np.flatnonzero((self.elapsed() >= self._next_cmd - 1e-9) & ~self.hold)
         lo, hi = self.config.command_interval
         for i in due:
             g = self._cmd_rng[i]
             self.gen.set_command(self.draw_command(g), [int(i)])
             self._next_cmd[i] += g.uniform(lo, hi)
+        self._update_soonest()
+
+    def _update_soonest(self) -> None:
+        """The global step at which the next redraw of any robot is due (a lower bound)."""
+        left = np.where(self.hold, np.inf, self._next_cmd - self.elapsed())
+        soonest = float(left.min())
+        self._soonest = math.inf if soonest == math.inf else self._tick + math.floor(soonest / self.control_dt - 1e-6)
 
     # -- time -----------------------------------------------------------------------------------------------
     def elapsed(self) -> Array:
@@ -185,6 +200,7 @@ class CommandCore:
         v[6:] = rng.uniform(-noise, noise, self.nj)
         self.sim.reset_robot_on_floor(i, q, v)
         self.steps[i] = 0
+        self._update_soonest()
         self.prev_com[i] = self.sim.com()[i]
         lo, hi = cfg.push_interval
         self._next_push[i] = self._push_rng[i].uniform(lo, hi) if cfg.push_impulse[1] > 0 else np.inf
@@ -227,12 +243,17 @@ class CommandCore:
                 target = np.broadcast_to(self._mid + self._half * a, tau.shape).copy()
             diverged = self.sim.step(np.ascontiguousarray(tau), self.n_sub, np.ascontiguousarray(target))
         self.steps += 1
+        self._tick += 1
         self.gen.advance(self.chunks)
         return diverged
 
     # -- observation and reward -----------------------------------------------------------------------------
-    def evaluate(self, diverged: NDArray | None = None) -> tuple[Array, Array, NDArray, NDArray, dict]:
-        """Observations, rewards, terminated, truncated (never: the time limit is the wrapper's) and info."""
+    def evaluate(
+        self, diverged: NDArray | None = None, single: bool = False
+    ) -> tuple[Array, Array, NDArray, NDArray, dict]:
+        """Observations, rewards, terminated, truncated (never: the time limit is the wrapper's) and info
+        (``single``: robot 0's, as plain values). ``info["footsteps"]`` (the footholds and the next two
+        steps, for the recorder) is included when ``footsteps_in_info`` is set (the vector env: always)."""
         N = self.num_envs
         diverged = np.zeros(N, dtype=bool) if diverged is None else diverged
         k = self.sample_index()
@@ -282,23 +303,44 @@ class CommandCore:
             self.velocity,
         )
         q = self.sim.q
-        info = {f"reward_{t}": self._terms[:, j].copy() for j, t in enumerate(REWARD_TERMS_V1)}
-        info.update(
-            {
-                "command": self.gen.command.copy(),
-                "velocity": self.velocity.copy(),
-                "zmp_ref": R["zmp"][self._rows, slot].copy(),
-                "com_ref": R["com"][self._rows, slot].copy(),
-                "footsteps": self._footsteps(slot),
-                "tilt": self._tilt.copy(),
-                "fallen": self._fallen.copy(),
-                "diverged": diverged.copy(),
-                "time": self.elapsed(),
-                "x_position": q[:, 0].copy(),
-                "y_position": q[:, 1].copy(),
-                "pushes": self.pushes.copy(),
-            }
-        )
+        rows = self._rows
+        if single:  # one robot's info as plain numbers and vectors (the single env), without batch copies
+            info = {f"reward_{t}": float(self._terms[0, j]) for j, t in enumerate(REWARD_TERMS_V1)}
+            s0 = int(slot[0])
+            info.update(
+                command=self.gen.command[0].copy(),
+                velocity=self.velocity[0].copy(),
+                zmp_ref=R["zmp"][0, s0].copy(),
+                com_ref=R["com"][0, s0].copy(),
+                tilt=float(self._tilt[0]),
+                fallen=bool(self._fallen[0]),
+                diverged=bool(diverged[0]),
+                time=float(self.steps[0] * self.control_dt),
+                x_position=float(q[0, 0]),
+                y_position=float(q[0, 1]),
+                pushes=int(self.pushes[0]),
+            )
+            if self.footsteps_in_info:
+                info["footsteps"] = self._footsteps(slot)[0]
+        else:
+            info = {f"reward_{t}": self._terms[:, j].copy() for j, t in enumerate(REWARD_TERMS_V1)}
+            info.update(
+                {
+                    "command": self.gen.command.copy(),
+                    "velocity": self.velocity.copy(),
+                    "zmp_ref": R["zmp"][rows, slot],
+                    "com_ref": R["com"][rows, slot],
+                    "tilt": self._tilt.copy(),
+                    "fallen": self._fallen.copy(),
+                    "diverged": diverged.copy(),
+                    "time": self.elapsed(),
+                    "x_position": q[:, 0].copy(),
+                    "y_position": q[:, 1].copy(),
+                    "pushes": self.pushes.copy(),
+                }
+            )
+            if self.footsteps_in_info:
+                info["footsteps"] = self._footsteps(slot)
         truncated = np.zeros(N, dtype=bool)
         return self._obs.copy(), self._reward.copy(), self._terminated.copy(), truncated, info
 

@@ -132,6 +132,7 @@ class Rh1WalkV1Env(gym.Env):
             self._recording = EnvRecording(rerun_path)
         self.config = EnvConfig.from_yaml_and_kwargs(config, **kwargs)
         self.core = CommandCore(1, self.config, parallel=False)
+        self.core.footsteps_in_info = render_mode == "rerun"  # RerunRecorderWrapper sets it too
         self.action_space = spaces.Box(-1.0, 1.0, (self.core.nj,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE_V1,), dtype=np.float32)
         self.observation_structure = observation_structure_v1()
@@ -159,8 +160,9 @@ class Rh1WalkV1Env(gym.Env):
         super().reset(seed=seed)
         command = None if options is None else options.get("command")
         self.core.reset_robot(0, self.np_random, command)
-        obs, _, _, _, info = self.core.evaluate()
-        info = {k: info[k][0] for k in ("command", "velocity", "zmp_ref", "com_ref", "footsteps")} | {"time": 0.0}
+        obs, _, _, _, info = self.core.evaluate(single=True)
+        info = {k: info[k] for k in ("command", "velocity", "zmp_ref", "com_ref", "footsteps") if k in info}
+        info["time"] = 0.0
         if self._recording is not None:
             self._recording.start(self, info)
         return obs[0].astype(np.float32), info
@@ -168,8 +170,7 @@ class Rh1WalkV1Env(gym.Env):
     def step(self, action):
         a = check_action(action, self.action_space.shape)
         diverged = self.core.apply(a[None])
-        obs, reward, terminated, truncated, info = self.core.evaluate(diverged)
-        info = {k: (v[0] if np.ndim(v) >= 1 else v) for k, v in info.items()}
+        obs, reward, terminated, truncated, info = self.core.evaluate(diverged, single=True)
         if self._recording is not None:
             self._recording.step(self, float(reward[0]), info)
         return obs[0].astype(np.float32), float(reward[0]), bool(terminated[0]), bool(truncated[0]), info

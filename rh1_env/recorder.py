@@ -788,6 +788,8 @@ class RerunRecorderWrapper(gym.Wrapper):
         if not hasattr(env.unwrapped, "core"):
             raise TypeError("RerunRecorderWrapper records Rh1Walk-v0 environments")
         self.recording = EnvRecording(path, sink, **recorder_kwargs)
+        if hasattr(env.unwrapped.core, "footsteps_in_info"):  # Rh1Walk-v1: footholds for the footprints
+            env.unwrapped.core.footsteps_in_info = True
 
     @property
     def written(self) -> list:

@@ -703,10 +703,10 @@ def _base_rates(q0: np.ndarray, q1: np.ndarray, q2: np.ndarray, h: float, out: n
         out[j - 1] = (q2[j] - q0[j]) / h
 
 
-@njit(cache=True, parallel=True)
-def advance_kernel(
+@njit(cache=True)
+def _advance_robot(
+    i,
     n_samples,
-    robots,
     ph_all,
     st_all,
     cmd,
@@ -742,152 +742,164 @@ def advance_kernel(
     r_stride,
     r_mbz,
 ):
-    """Make ``n_samples`` more samples for each robot in ``robots`` (prange), torques and the reference
-    motion's own (multibody) ZMP included."""
+    """Make ``n_samples`` more samples of robot i, torques and the reference motion's own (multibody) ZMP
+    included."""
     nb = topology.shape[0]
     nv = r_q.shape[2] - 1
     nj = r_tau.shape[2]
     stride = int(par[PR_STRIDE])
     dt = par[PR_DT]
+    seg = seg_all[i]
+    steps = steps_all[i]
+    vph = np.empty(P_SIZE)
+    tgt = np.empty(3)
+    zr = np.empty(2)
+    pre = np.empty(2)
+    work = np.empty((3, 3, 3))
+    pel = np.empty(3)
+    Rp = np.empty((3, 3))
+    ptmp = np.empty(2)
+    qleg = np.empty(12)
+    com = np.empty(3)
+    soleT = np.empty((2, 3))
+    Rf = np.empty((2, 3, 3))
+    # feed-forward buffers
+    bw = np.empty((nb, 30))
+    poe = np.empty((nb, 4, 4))
+    oMi = np.empty((nb, 4, 4))
+    jt = np.empty((nb, 6))
+    oMf = np.empty((frame_parent.shape[0], 4, 4))
+    ew = np.empty((4, 4))
+    Jl = np.empty((6, nv))
+    Jr = np.empty((6, nv))
+    M6 = np.empty((6, 6))
+    w6 = np.empty(6)
+    W = np.empty(6)
+    b = np.empty(nv)
+    vm = np.empty(nv)
+    vp = np.empty(nv)
+    vc = np.empty(nv)
+    am = np.empty(nv)
+    tau = np.empty(nj)
+    for _s in range(n_samples):
+        _make_sample(
+            i,
+            ph_all[i],
+            st_all[i],
+            cmd[i],
+            par,
+            S0,
+            S1,
+            geo,
+            q_nom,
+            leg_cols,
+            seg,
+            steps,
+            vph,
+            tgt,
+            zr,
+            pre,
+            work,
+            pel,
+            Rp,
+            ptmp,
+            qleg,
+            com,
+            soleT,
+            Rf,
+            r_com,
+            r_comvel,
+            r_zmp,
+            r_cart,
+            r_ahead,
+            r_feet,
+            r_contact,
+            r_phase,
+            r_stance,
+            r_q,
+            r_steps,
+            r_stride,
+        )
+        K = int(st_all[i, S_K]) - 1  # the sample just made
+        m = K - 2
+        if m < 0 or m % stride != 0:
+            continue
+        lo2, lo1, hi1, hi2 = max(m - 2, 0), max(m - 1, 0), m + 1, m + 2
+        _base_rates(r_q[i, lo1 % RING], r_q[i, m % RING], r_q[i, hi1 % RING], (hi1 - lo1) * dt, vc)
+        _base_rates(r_q[i, lo2 % RING], r_q[i, lo1 % RING], r_q[i, m % RING], max(m - lo2, 1) * dt, vm)
+        _base_rates(r_q[i, m % RING], r_q[i, hi1 % RING], r_q[i, hi2 % RING], 2.0 * dt, vp)
+        hh = (2.0 if m >= 1 else 1.0) * dt
+        for c in range(nv):
+            am[c] = (vp[c] - vm[c]) / hh if m >= 1 else (vp[c] - vc[c]) / dt
+        ms = m % RING
+        _feedforward(
+            topology,
+            body_kin,
+            gravity,
+            twist_home,
+            home_pose,
+            frame_parent,
+            frame_placement,
+            fid_l,
+            fid_r,
+            r_q[i, ms],
+            vc,
+            am,
+            r_contact[i, ms, 0] > 0.5,
+            r_contact[i, ms, 1] > 0.5,
+            r_zmp[i, ms, 0],
+            r_zmp[i, ms, 1],
+            bw,
+            poe,
+            oMi,
+            jt,
+            oMf,
+            ew,
+            Jl,
+            Jr,
+            M6,
+            w6,
+            W,
+            b,
+            tau,
+        )
+        # the multibody ZMP of the reference motion: RNEA's base wrench b[:6] (base frame) moved to the
+        # world (``reference.multibody_zmp``); the pelvis is level, R = Rz(ψ)
+        qm = r_q[i, ms]
+        psi = 2.0 * math.atan2(qm[5], qm[6])
+        cp, sp = math.cos(psi), math.sin(psi)
+        fx, fy, fz = cp * b[0] - sp * b[1], sp * b[0] + cp * b[1], b[2]
+        tx = cp * b[3] - sp * b[4] + (qm[1] * fz - qm[2] * fy)
+        ty = sp * b[3] + cp * b[4] + (qm[2] * fx - qm[0] * fz)
+        r_mbz[i, ms, 0] = -ty / fz
+        r_mbz[i, ms, 1] = tx / fz
+        prev = int(st_all[i, S_FFK])
+        for j in range(nj):
+            r_tau[i, ms, j] = tau[j]
+        if prev >= 0:
+            ps = prev % RING
+            span = m - prev
+            for mm in range(prev + 1, m):
+                f = (mm - prev) / span
+                for j in range(nj):
+                    r_tau[i, mm % RING, j] = r_tau[i, ps, j] + f * (tau[j] - r_tau[i, ps, j])
+                for c in range(2):
+                    r_mbz[i, mm % RING, c] = r_mbz[i, ps, c] + f * (r_mbz[i, ms, c] - r_mbz[i, ps, c])
+        st_all[i, S_FFK] = m
+
+
+@njit(cache=True, parallel=True)
+def advance_kernel(n_samples, robots, *args):
+    """``_advance_robot`` for every robot in ``robots``, in parallel (prange)."""
     for t in prange(robots.shape[0]):
-        i = robots[t]
-        seg = seg_all[i]
-        steps = steps_all[i]
-        vph = np.empty(P_SIZE)
-        tgt = np.empty(3)
-        zr = np.empty(2)
-        pre = np.empty(2)
-        work = np.empty((3, 3, 3))
-        pel = np.empty(3)
-        Rp = np.empty((3, 3))
-        ptmp = np.empty(2)
-        qleg = np.empty(12)
-        com = np.empty(3)
-        soleT = np.empty((2, 3))
-        Rf = np.empty((2, 3, 3))
-        # feed-forward buffers
-        bw = np.empty((nb, 30))
-        poe = np.empty((nb, 4, 4))
-        oMi = np.empty((nb, 4, 4))
-        jt = np.empty((nb, 6))
-        oMf = np.empty((frame_parent.shape[0], 4, 4))
-        ew = np.empty((4, 4))
-        Jl = np.empty((6, nv))
-        Jr = np.empty((6, nv))
-        M6 = np.empty((6, 6))
-        w6 = np.empty(6)
-        W = np.empty(6)
-        b = np.empty(nv)
-        vm = np.empty(nv)
-        vp = np.empty(nv)
-        vc = np.empty(nv)
-        am = np.empty(nv)
-        tau = np.empty(nj)
-        for _s in range(n_samples):
-            _make_sample(
-                i,
-                ph_all[i],
-                st_all[i],
-                cmd[i],
-                par,
-                S0,
-                S1,
-                geo,
-                q_nom,
-                leg_cols,
-                seg,
-                steps,
-                vph,
-                tgt,
-                zr,
-                pre,
-                work,
-                pel,
-                Rp,
-                ptmp,
-                qleg,
-                com,
-                soleT,
-                Rf,
-                r_com,
-                r_comvel,
-                r_zmp,
-                r_cart,
-                r_ahead,
-                r_feet,
-                r_contact,
-                r_phase,
-                r_stance,
-                r_q,
-                r_steps,
-                r_stride,
-            )
-            K = int(st_all[i, S_K]) - 1  # the sample just made
-            m = K - 2
-            if m < 0 or m % stride != 0:
-                continue
-            lo2, lo1, hi1, hi2 = max(m - 2, 0), max(m - 1, 0), m + 1, m + 2
-            _base_rates(r_q[i, lo1 % RING], r_q[i, m % RING], r_q[i, hi1 % RING], (hi1 - lo1) * dt, vc)
-            _base_rates(r_q[i, lo2 % RING], r_q[i, lo1 % RING], r_q[i, m % RING], max(m - lo2, 1) * dt, vm)
-            _base_rates(r_q[i, m % RING], r_q[i, hi1 % RING], r_q[i, hi2 % RING], 2.0 * dt, vp)
-            hh = (2.0 if m >= 1 else 1.0) * dt
-            for c in range(nv):
-                am[c] = (vp[c] - vm[c]) / hh if m >= 1 else (vp[c] - vc[c]) / dt
-            ms = m % RING
-            _feedforward(
-                topology,
-                body_kin,
-                gravity,
-                twist_home,
-                home_pose,
-                frame_parent,
-                frame_placement,
-                fid_l,
-                fid_r,
-                r_q[i, ms],
-                vc,
-                am,
-                r_contact[i, ms, 0] > 0.5,
-                r_contact[i, ms, 1] > 0.5,
-                r_zmp[i, ms, 0],
-                r_zmp[i, ms, 1],
-                bw,
-                poe,
-                oMi,
-                jt,
-                oMf,
-                ew,
-                Jl,
-                Jr,
-                M6,
-                w6,
-                W,
-                b,
-                tau,
-            )
-            # the multibody ZMP of the reference motion: RNEA's base wrench b[:6] (base frame) moved to the
-            # world (``reference.multibody_zmp``); the pelvis is level, R = Rz(ψ)
-            qm = r_q[i, ms]
-            psi = 2.0 * math.atan2(qm[5], qm[6])
-            cp, sp = math.cos(psi), math.sin(psi)
-            fx, fy, fz = cp * b[0] - sp * b[1], sp * b[0] + cp * b[1], b[2]
-            tx = cp * b[3] - sp * b[4] + (qm[1] * fz - qm[2] * fy)
-            ty = sp * b[3] + cp * b[4] + (qm[2] * fx - qm[0] * fz)
-            r_mbz[i, ms, 0] = -ty / fz
-            r_mbz[i, ms, 1] = tx / fz
-            prev = int(st_all[i, S_FFK])
-            for j in range(nj):
-                r_tau[i, ms, j] = tau[j]
-            if prev >= 0:
-                ps = prev % RING
-                span = m - prev
-                for mm in range(prev + 1, m):
-                    f = (mm - prev) / span
-                    for j in range(nj):
-                        r_tau[i, mm % RING, j] = r_tau[i, ps, j] + f * (tau[j] - r_tau[i, ps, j])
-                    for c in range(2):
-                        r_mbz[i, mm % RING, c] = r_mbz[i, ps, c] + f * (r_mbz[i, ms, c] - r_mbz[i, ps, c])
-            st_all[i, S_FFK] = m
+        _advance_robot(robots[t], n_samples, *args)
+
+
+@njit(cache=True)
+def advance_serial(n_samples, robots, *args):
+    """``_advance_robot`` for every robot in ``robots`` in turn: one robot pays no thread launch."""
+    for t in range(robots.shape[0]):
+        _advance_robot(robots[t], n_samples, *args)
 
 
 PR_G = PR_ZC  # gravity enters through C = [1, 0, −z_c/g] with g = 9.81 (the batch default)
@@ -953,6 +965,7 @@ class OnlineGait:
         par[PR_JINV : PR_JINV + 9] = np.linalg.inv(self._com_jacobian()).ravel()
         par[PR_RATE : PR_RATE + 3] = command_rate
         self._par = par
+        self._stand_offset = self._standing_offset()
         self.start_delay = float(start_delay)
         nq, nj = m.nq, m.njoints
         self.ph = np.zeros((N, P_SIZE))
@@ -1085,32 +1098,32 @@ class OnlineGait:
         st[S_ORIG], st[S_ORIG + 1] = x, y
         st[S_FFK] = -1.0
         st[S_PLAN_END] = -1.0
-        # the IK's first warm start: a few Newton steps from the pelvis above the COG
-        st[S_OFF : S_OFF + 3] = 0.0
-        for _ in range(30):
-            self._sample0_offset(i)
+        # the IK's first warm start: the standing pose's pelvis − COG offset, turned to the heading
+        c, s_ = np.cos(yaw), np.sin(yaw)
+        off = self._stand_offset
+        st[S_OFF : S_OFF + 3] = [c * off[0] - s_ * off[1], s_ * off[0] + c * off[1], off[2]]
         self.command[i] = 0.0 if command is None else self.validate_command(np.asarray(command, float))[0]
         for ring in self.rings.values():
             ring[i] = 0.0
         self._advance(self.lead, np.array([i], dtype=np.int64))
 
-    def _sample0_offset(self, i: int) -> None:
-        """One Newton step of the standing pose's pelvis − COG offset (before the first sample)."""
+    def _standing_offset(self) -> Array:
+        """The pelvis − COG offset (heading frame) of the standing pose, by Newton steps on the cheap COG."""
         p, g = self.params, self._geo
-        ph, st = self.ph[i], self.st[i]
-        yaw = ph[P_FEET + 2]
-        c, s = np.cos(yaw), np.sin(yaw)
-        Rp = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        com_ref = np.array([st[S_ORIG], st[S_ORIG + 1], p.com_height])
-        pel = com_ref + st[S_OFF : S_OFF + 3]
+        w = p.step_width
+        Rp = np.eye(3)
+        com_ref = np.array([0.0, 0.0, p.com_height])
+        off = np.zeros(3)
         q = np.zeros(12)
         work = np.zeros((3, 3, 3))
-        for side in range(2):
-            sole = np.array([ph[P_FEET + 3 * side], ph[P_FEET + 3 * side + 1], 0.0])
-            leg_ik(g, side, pel, Rp, sole, Rp, q, 6 * side, work)
         out = np.zeros(3)
-        legs_com(g, pel, Rp, q, out, work)
-        st[S_OFF : S_OFF + 3] += self._par[PR_JINV : PR_JINV + 9].reshape(3, 3) @ (com_ref - out)
+        for _ in range(30):
+            pel = com_ref + off
+            for side in range(2):
+                leg_ik(g, side, pel, Rp, np.array([0.0, (0.5 if side == 0 else -0.5) * w, 0.0]), Rp, q, 6 * side, work)
+            legs_com(g, pel, Rp, q, out, work)
+            off += self._par[PR_JINV : PR_JINV + 9].reshape(3, 3) @ (com_ref - out)
+        return off
 
     def advance(self, n: int) -> None:
         """``n`` more samples for every robot (one compiled call, robots in parallel)."""
@@ -1119,7 +1132,7 @@ class OnlineGait:
     def _advance(self, n: int, robots: NDArray) -> None:
         m = self.model
         r = self.rings
-        advance_kernel(
+        (advance_serial if len(robots) == 1 else advance_kernel)(
             n,
             robots,
             self.ph,
@@ -1157,7 +1170,7 @@ class OnlineGait:
             r["stride"],
             r["mb_zmp"],
         )
-        if np.any(self.st[robots, S_BAD] > 0):
+        if self.st[:, S_BAD].any():
             bad = robots[self.st[robots, S_BAD] > 0]
             raise GaitConfigError(
                 f"online gait: the soles of robot(s) {bad.tolist()} went out of the legs' reach under command(s) "
