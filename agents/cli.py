@@ -3,7 +3,7 @@
     rh1 demo                       # Rh1Walk-v1 walking a command schedule: runs/demo/episode.rrd + velocity.png
     rh1 demo --sink spawn          # the same, straight into a Rerun viewer
     rh1 demo --fixed-gait          # the scripted controller on one precomputed 20-step gait + the two figures
-    rh1 view --policy scripted     # Rh1Walk-v0 episodes of a policy, recorded to runs/view/
+    rh1 view --policy scripted     # Rh1Walk-v1 episodes of a policy (--env v0 for v0), recorded to runs/view/
     rh1 view --policy runs/ppo/best_model.zip --episodes 3 --seed 7
     rh1 train --config configs/ppo/residual.yaml   # PPO baseline into runs/residual/
     rh1 eval --ppo agents/pretrained/residual_ppo.zip --episodes 20
@@ -204,7 +204,10 @@ class _SB3Policy:
         self.model = PPO.load(path, device="cpu")
         want, have = self.model.observation_space.shape, env.observation_space.shape
         if want != have:
-            raise ValueError(f"{path}: the policy expects observations of shape {want}, the env gives {have}")
+            raise ValueError(
+                f"{path}: the policy expects observations of shape {want}, the env gives {have} "
+                "(a Rh1Walk-v0 policy needs --env v0)"
+            )
         from agents.train_ppo import vecnormalize_path
 
         stats = vecnormalize_path(path)
@@ -273,10 +276,10 @@ def make_policy(name: str, env, seed: int = 0):
 def _view(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
-    import rh1_env  # noqa: F401  (registers Rh1Walk-v0)
+    import rh1_env  # noqa: F401  (registers Rh1Walk-v0 and v1)
     from rh1_env.recorder import RerunRecorderWrapper
 
-    env = gym.make("Rh1Walk-v0", config=args.config)
+    env = gym.make(f"Rh1Walk-{args.env}", config=args.config)
     path = None if args.sink != "file" else Path(args.out) / "episode_{episode:03d}.rrd"
     env = RerunRecorderWrapper(env, path, sink=args.sink)
     policy = make_policy(args.policy, env, args.seed)
@@ -343,6 +346,8 @@ def build_parser() -> argparse.ArgumentParser:
         default="scripted",
         help="zero (reference + PD), scripted (the ZMP stabiliser), random, or an SB3 .zip checkpoint",
     )
+    v.add_argument("--env", choices=("v1", "v0"), default="v1",
+                   help="Rh1Walk-v1 (velocity commands, default) or Rh1Walk-v0 (one precomputed gait)")
     v.add_argument("--episodes", type=int, default=1, help="number of episodes (default 1)")
     v.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
     v.add_argument("--config", type=Path, default=None, help="env YAML (default configs/env.yaml)")

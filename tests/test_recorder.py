@@ -179,7 +179,9 @@ def test_cli_demo_and_view(tmp_path, capsys) -> None:
     counts = read(tmp_path / "cmd" / "episode.rrd")[0]
     assert counts["/plots/velocity"] >= 300 and counts["/world/cog"] >= 300
     assert main(["view", "--policy", "random", "--episodes", "1", "--out", str(tmp_path / "view")]) == 0
-    assert read(tmp_path / "view" / "episode_000.rrd")[0]["/world/cog"] >= 2
+    assert read(tmp_path / "view" / "episode_000.rrd")[0]["/world/cog"] >= 2  # Rh1Walk-v1 by default
+    assert main(["view", "--env", "v0", "--policy", "scripted", "--episodes", "1", "--out", str(tmp_path / "v0")]) == 0
+    assert read(tmp_path / "v0" / "episode_000.rrd")[0]["/world/cog"] >= 2
     with pytest.raises(SystemExit):
         main(["view", "--policy", "no-such-policy"])
 
