@@ -218,3 +218,26 @@ def test_bad_commands_raise_naming_them(model, command, match) -> None:
     gen = OnlineGait(2, GaitParams.from_yaml(), model)
     with pytest.raises(ValueError, match=match):
         gen.set_command(command)
+
+
+def test_a_closing_step_ends_in_standing_even_if_a_command_comes_during_it(model) -> None:
+    """A closing step is committed at lift-off: the ZMP then returns to mid-feet (the plan within the step
+    does not flip, which would jerk the COG), and a command given meanwhile starts a new walk afterwards."""
+    p = GaitParams.from_yaml()
+    gen = OnlineGait(1, p, model, start_delay=0.8)
+    gen.reset(0, command=[0.19, 0.0, 0.0])
+    play(gen, 600)
+    gen.set_command([0.0, 0.0, 0.0])
+    k = 600
+    while not (gen.ph[0, 0] == 3 and gen.ph[0, 4] > 0.5):  # until a closing swing has begun
+        play_more(gen, k, k + 1)
+        k += 1
+    gen.set_command([0.15, 0.0, 0.0])
+    out = play_more(gen, k, k + 1200)
+    swing = int(np.flatnonzero(np.any(out["contact"] < 0.5, axis=1))[0])  # the closing swing (the rings lag)
+    land = swing + int(np.flatnonzero(np.all(out["contact"][swing:] > 0.5, axis=1))[0])
+    stand = land + round(p.t_double / p.dt) + 1
+    mid = 0.5 * (out["feet"][stand, 0, :2] + out["feet"][stand, 1, :2])
+    np.testing.assert_allclose(out["zmp"][stand], mid, atol=1e-12)
+    assert np.all(out["contact"][land : stand + round(0.8 / p.dt) - 10] > 0.5)  # stands until the start delay
+    assert np.any(out["contact"][stand:] < 0.5)  # then walks again

@@ -228,7 +228,7 @@ def _advance_phase(ph: np.ndarray, cmd: np.ndarray, par: np.ndarray, tgt: np.nda
             ph[P_FEET + 3 * side + c] = ph[P_TGT + c]
         ph[P_A] = ph[P_FEET + 3 * st]
         ph[P_A + 1] = ph[P_FEET + 3 * st + 1]
-        if ph[P_CLOSE] > 0.5 and _is_zero(cmd, eps):
+        if ph[P_CLOSE] > 0.5:  # committed at its lift-off: a closing step ends in standing
             ph[P_B] = 0.5 * (ph[P_FEET] + ph[P_FEET + 3])
             ph[P_B + 1] = 0.5 * (ph[P_FEET + 1] + ph[P_FEET + 4])
             ph[P_SIDE] = -1.0
@@ -546,11 +546,6 @@ def _make_sample(
         ph[P_K0] = K
         ph[P_K1] = K + par[PR_DELAY]
         ph[P_SIDE] = float(_first_swing(cmd, eps))
-        st[S_PLAN_END] = -1.0
-    elif mode == PENDING and _is_zero(cmd, eps):
-        ph[P_MODE] = STAND
-        ph[P_K0] = K
-        ph[P_K1] = INF
         st[S_PLAN_END] = -1.0
     while ph[P_K1] <= K:
         was_single = int(ph[P_MODE]) == SINGLE
