@@ -23,6 +23,122 @@ def _rel(px: float, py: float, ox: float, oy: float, c: float, s: float):
 
 
 @njit(cache=True)
+def pelvis_and_stance(st, m, soles, sf):
+    """The third row of the pelvis rotation (from its quaternion, normalised) and the stance sole's
+    frame (origin x, y, yaw, cos, sin) from the measured sole poses."""
+    x, y, z, w = st[3], st[4], st[5], st[6]
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    x /= n
+    y /= n
+    z /= n
+    w /= n
+    r20 = 2.0 * (x * z - y * w)
+    r21 = 2.0 * (y * z + x * w)
+    r22 = 1.0 - 2.0 * (x * x + y * y)
+    ox, oy = m[soles + 4 * sf], m[soles + 4 * sf + 1]
+    yaw = m[soles + 4 * sf + 3]
+    return r20, r21, r22, ox, oy, yaw, math.cos(yaw), math.sin(yaw)
+
+
+@njit(cache=True)
+def body_observation(st, m, o, nq, nj, feet, floor_h, mg, r20, r21, r22, ox, oy, c, s) -> bool:
+    """o[0:59]: joints, gravity, base twist, height, COG, ZMP and foot forces (``OBS_LAYOUT`` of v0 and
+    v1 alike); returns whether the robot touches the floor."""
+    for j in range(nj):
+        o[j] = st[7 + j]
+        o[21 + j] = st[nq + 6 + j]
+    o[42] = -r20
+    o[43] = -r21
+    o[44] = -r22
+    for j in range(6):
+        o[45 + j] = st[nq + j]
+    o[51] = st[2] - floor_h
+    o[52], o[53] = _rel(m[0], m[1], ox, oy, c, s)
+    o[54] = m[2] - floor_h
+    contact = m[6] > 0.0
+    if contact:
+        o[55], o[56] = _rel(m[3], m[4], ox, oy, c, s)
+    else:
+        o[55] = 0.0
+        o[56] = 0.0
+    o[57] = m[feet + 2] / mg
+    o[58] = m[feet + 5] / mg
+    return contact
+
+
+@njit(cache=True)
+def tracking_terms(
+    st,
+    m,
+    nq,
+    nj,
+    soles,
+    contact,
+    q_ref,
+    com_ref,
+    com_prev_ref,
+    zmp_ref,
+    sole_ref,
+    prev_com,
+    applied,
+    effort,
+    weights,
+    scales,
+    control_dt,
+    r22,
+    floor_h,
+    min_height,
+    max_tilt,
+    non_foot,
+    diverged,
+    t,
+):
+    """The eight v0 reward terms into t[0:8] (``REWARD_TERMS`` order; env docstrings) and the termination;
+    returns (their sum, done, fallen, tilt)."""
+    if contact:
+        ez = (m[3] - zmp_ref[0]) ** 2 + (m[4] - zmp_ref[1]) ** 2
+    else:
+        ez = 4.0 * scales[0] ** 2
+    ec = 0.0
+    for a in range(3):
+        ec += (m[a] - com_ref[a]) ** 2
+    ej = 0.0
+    for j in range(nj):
+        ej += (st[7 + j] - q_ref[j]) ** 2
+    ef = 0.0
+    for f in range(2):
+        for a in range(2):
+            ef += (m[soles + 4 * f + a] - sole_ref[f, a]) ** 2
+    drx = com_ref[0] - com_prev_ref[0]
+    dry = com_ref[1] - com_prev_ref[1]
+    nref = drx * drx + dry * dry
+    prog = 0.0
+    if nref > 1e-10:
+        prog = ((m[0] - prev_com[0]) * drx + (m[1] - prev_com[1]) * dry) / nref
+        prog = min(1.5, max(-1.0, prog))
+    tq = 0.0
+    en = 0.0
+    for j in range(nj):
+        tq += (applied[j] / effort[j]) ** 2
+        en += abs(applied[j] * st[nq + 6 + j])
+    ti = math.acos(min(1.0, max(-1.0, r22)))
+    fl = (st[2] - floor_h < min_height) or (ti > max_tilt) or non_foot
+    done = fl or diverged
+    t[T_ZMP] = weights[T_ZMP] * math.exp(-ez / scales[0] ** 2)
+    t[T_COM] = weights[T_COM] * math.exp(-ec / scales[1] ** 2)
+    t[T_JOINTS] = weights[T_JOINTS] * math.exp(-ej / scales[2] ** 2)
+    t[T_FEET] = weights[T_FEET] * math.exp(-ef / scales[3] ** 2)
+    t[T_PROGRESS] = weights[T_PROGRESS] * prog
+    t[T_ALIVE] = 0.0 if done else weights[T_ALIVE]
+    t[T_TORQUE] = -weights[T_TORQUE] * tq / nj
+    t[T_ENERGY] = -weights[T_ENERGY] * en * control_dt
+    acc = 0.0
+    for a in range(8):
+        acc += t[a]
+    return acc, done, fl, ti
+
+
+@njit(cache=True)
 def observe_reward_kernel(
     states,
     meas,
@@ -69,42 +185,11 @@ def observe_reward_kernel(
         st = states[i]
         m = meas[i]
         ki = k[i]
-        # pelvis orientation
-        x, y, z, w = st[3], st[4], st[5], st[6]
-        n = math.sqrt(x * x + y * y + z * z + w * w)
-        x /= n
-        y /= n
-        z /= n
-        w /= n
-        r20 = 2.0 * (x * z - y * w)
-        r21 = 2.0 * (y * z + x * w)
-        r22 = 1.0 - 2.0 * (x * x + y * y)
-        # stance sole frame
-        sf = ref_stance[i, ki]
-        ox, oy = m[soles + 4 * sf], m[soles + 4 * sf + 1]
-        yaw = m[soles + 4 * sf + 3]
-        c, s = math.cos(yaw), math.sin(yaw)
+        r20, r21, r22, ox, oy, yaw, c, s = pelvis_and_stance(st, m, soles, ref_stance[i, ki])
         o = obs[i]
+        contact = body_observation(st, m, o, nq, nj, feet, floor_h, mg, r20, r21, r22, ox, oy, c, s)
         for j in range(nj):
-            o[j] = st[7 + j]
-            o[21 + j] = st[nq + 6 + j]
             o[67 + 4 * ahead.shape[0] + j] = ref_q[i, ki, j]
-        o[42] = -r20
-        o[43] = -r21
-        o[44] = -r22
-        for j in range(6):
-            o[45 + j] = st[nq + j]
-        o[51] = st[2] - floor_h
-        o[52], o[53] = _rel(m[0], m[1], ox, oy, c, s)
-        o[54] = m[2] - floor_h
-        contact = m[6] > 0.0
-        if contact:
-            o[55], o[56] = _rel(m[3], m[4], ox, oy, c, s)
-        else:
-            o[55] = 0.0
-            o[56] = 0.0
-        o[57] = m[feet + 2] / mg
-        o[58] = m[feet + 5] / mg
         ph = ref_phase[i, ki]
         o[59] = math.sin(2.0 * math.pi * ph)
         o[60] = math.cos(2.0 * math.pi * ph)
@@ -117,49 +202,33 @@ def observe_reward_kernel(
             oz = 67 + 2 * (ahead.shape[0] + a)
             o[oz], o[oz + 1] = _rel(ref_zmp[i, ka, 0], ref_zmp[i, ka, 1], ox, oy, c, s)
         # reward terms
-        if contact:
-            ez = (m[3] - ref_zmp[i, ki, 0]) ** 2 + (m[4] - ref_zmp[i, ki, 1]) ** 2
-        else:
-            ez = 4.0 * scales[0] ** 2
-        ec = 0.0
-        for a in range(3):
-            ec += (m[a] - ref_com[i, ki, a]) ** 2
-        ej = 0.0
-        for j in range(nj):
-            ej += (st[7 + j] - ref_q[i, ki, j]) ** 2
-        ef = 0.0
-        for f in range(2):
-            for a in range(2):
-                ef += (m[soles + 4 * f + a] - ref_sole[i, ki, f, a]) ** 2
         kp = max(ki - back_k, 0)
-        drx = ref_com[i, ki, 0] - ref_com[i, kp, 0]
-        dry = ref_com[i, ki, 1] - ref_com[i, kp, 1]
-        nref = drx * drx + dry * dry
-        prog = 0.0
-        if nref > 1e-10:
-            prog = ((m[0] - prev_com[i, 0]) * drx + (m[1] - prev_com[i, 1]) * dry) / nref
-            prog = min(1.5, max(-1.0, prog))
-        tq = 0.0
-        en = 0.0
-        for j in range(nj):
-            tq += (applied[i, j] / effort[j]) ** 2
-            en += abs(applied[i, j] * st[nq + 6 + j])
-        ti = math.acos(min(1.0, max(-1.0, r22)))
-        fl = (st[2] - floor_h < min_height) or (ti > max_tilt) or (use_non_foot and non_foot[i])
-        done = fl or diverged[i]
-        t = terms[i]
-        t[T_ZMP] = weights[T_ZMP] * math.exp(-ez / scales[0] ** 2)
-        t[T_COM] = weights[T_COM] * math.exp(-ec / scales[1] ** 2)
-        t[T_JOINTS] = weights[T_JOINTS] * math.exp(-ej / scales[2] ** 2)
-        t[T_FEET] = weights[T_FEET] * math.exp(-ef / scales[3] ** 2)
-        t[T_PROGRESS] = weights[T_PROGRESS] * prog
-        t[T_ALIVE] = 0.0 if done else weights[T_ALIVE]
-        t[T_TORQUE] = -weights[T_TORQUE] * tq / nj
-        t[T_ENERGY] = -weights[T_ENERGY] * en * control_dt
-        acc = 0.0
-        for a in range(8):
-            acc += t[a]
-        reward[i] = acc
+        reward[i], done, fl, ti = tracking_terms(
+            st,
+            m,
+            nq,
+            nj,
+            soles,
+            contact,
+            ref_q[i, ki],
+            ref_com[i, ki],
+            ref_com[i, kp],
+            ref_zmp[i, ki],
+            ref_sole[i, ki],
+            prev_com[i],
+            applied[i],
+            effort,
+            weights,
+            scales,
+            control_dt,
+            r22,
+            floor_h,
+            min_height,
+            max_tilt,
+            use_non_foot and non_foot[i],
+            diverged[i],
+            terms[i],
+        )
         terminated[i] = done
         fallen[i] = fl
         tilt[i] = ti

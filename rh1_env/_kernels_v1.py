@@ -12,9 +12,7 @@ import math
 
 from numba import njit
 
-from ._kernels import _rel
-
-NT = 10  # reward terms: zmp, com, joints, feet, progress, alive, torque, energy, velocity, yaw_rate
+from ._kernels import _rel, body_observation, pelvis_and_stance, tracking_terms
 
 
 @njit(cache=True)
@@ -70,43 +68,11 @@ def observe_reward_v1_kernel(
         m = meas[i]
         ki = slot[i]
         kp = prev_slot[i]
-        x, y, z, w = st[3], st[4], st[5], st[6]
-        n = math.sqrt(x * x + y * y + z * z + w * w)
-        x /= n
-        y /= n
-        z /= n
-        w /= n
-        r20 = 2.0 * (x * z - y * w)
-        r21 = 2.0 * (y * z + x * w)
-        r22 = 1.0 - 2.0 * (x * x + y * y)
-        r02 = 2.0 * (x * z + y * w)
-        r12 = 2.0 * (y * z - x * w)
-        # stance sole frame (the reference's support foot; the measured sole pose)
-        sf = r_stance[i, ki]
-        ox, oy = m[soles + 4 * sf], m[soles + 4 * sf + 1]
-        yaw = m[soles + 4 * sf + 3]
-        c, s = math.cos(yaw), math.sin(yaw)
+        r20, r21, r22, ox, oy, yaw, c, s = pelvis_and_stance(st, m, soles, r_stance[i, ki])
         o = obs[i]
+        contact = body_observation(st, m, o, nq, nj, feet, floor_h, mg, r20, r21, r22, ox, oy, c, s)
         for j in range(nj):
-            o[j] = st[7 + j]
-            o[21 + j] = st[nq + 6 + j]
             o[84 + j] = r_q[i, ki, 7 + j]
-        o[42] = -r20
-        o[43] = -r21
-        o[44] = -r22
-        for j in range(6):
-            o[45 + j] = st[nq + j]
-        o[51] = st[2] - floor_h
-        o[52], o[53] = _rel(m[0], m[1], ox, oy, c, s)
-        o[54] = m[2] - floor_h
-        contact = m[6] > 0.0
-        if contact:
-            o[55], o[56] = _rel(m[3], m[4], ox, oy, c, s)
-        else:
-            o[55] = 0.0
-            o[56] = 0.0
-        o[57] = m[feet + 2] / mg
-        o[58] = m[feet + 5] / mg
         ph = stride_phase[i]
         o[59] = math.sin(2.0 * math.pi * ph)
         o[60] = math.cos(2.0 * math.pi * ph)
@@ -125,6 +91,14 @@ def observe_reward_v1_kernel(
             o[76 + 2 * a], o[77 + 2 * a] = _rel(r_ahead[i, ki, a, 0], r_ahead[i, ki, a, 1], ox, oy, c, s)
         o[82], o[83] = _rel(r_mbz[i, ki, 0], r_mbz[i, ki, 1], ox, oy, c, s)
         # measured velocity: COG over the control period, in the pelvis heading frame; yaw rate (world z)
+        x, y, z, w = st[3], st[4], st[5], st[6]
+        n = math.sqrt(x * x + y * y + z * z + w * w)
+        x /= n
+        y /= n
+        z /= n
+        w /= n
+        r02 = 2.0 * (x * z + y * w)
+        r12 = 2.0 * (y * z - x * w)
         hy = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
         ch, sh = math.cos(hy), math.sin(hy)
         dvx = (m[0] - prev_com[i, 0]) / control_dt
@@ -135,53 +109,39 @@ def observe_reward_v1_kernel(
         velocity[i, 0] = mvx
         velocity[i, 1] = mvy
         velocity[i, 2] = wz
-        # reward terms
-        if contact:
-            ez = (m[3] - r_zmp[i, ki, 0]) ** 2 + (m[4] - r_zmp[i, ki, 1]) ** 2
-        else:
-            ez = 4.0 * scales[0] ** 2
-        ec = 0.0
-        for a in range(3):
-            ec += (m[a] - r_com[i, ki, a]) ** 2
-        ej = 0.0
-        for j in range(nj):
-            ej += (st[7 + j] - r_q[i, ki, 7 + j]) ** 2
-        ef = 0.0
-        for f in range(2):
-            for a in range(2):
-                ef += (m[soles + 4 * f + a] - r_feet[i, ki, f, a]) ** 2
-        drx = r_com[i, ki, 0] - r_com[i, kp, 0]
-        dry = r_com[i, ki, 1] - r_com[i, kp, 1]
-        nref = drx * drx + dry * dry
-        prog = 0.0
-        if nref > 1e-10:
-            prog = ((m[0] - prev_com[i, 0]) * drx + (m[1] - prev_com[i, 1]) * dry) / nref
-            prog = min(1.5, max(-1.0, prog))
-        tq = 0.0
-        en = 0.0
-        for j in range(nj):
-            tq += (applied[i, j] / effort[j]) ** 2
-            en += abs(applied[i, j] * st[nq + 6 + j])
-        ti = math.acos(min(1.0, max(-1.0, r22)))
-        fl = (st[2] - floor_h < min_height) or (ti > max_tilt) or (use_non_foot and non_foot[i])
-        done = fl or diverged[i]
+        # reward terms: v0's eight, then velocity and yaw rate
+        t = terms[i]
+        acc, done, fl, ti = tracking_terms(
+            st,
+            m,
+            nq,
+            nj,
+            soles,
+            contact,
+            r_q[i, ki, 7:],
+            r_com[i, ki],
+            r_com[i, kp],
+            r_zmp[i, ki],
+            r_feet[i, ki],
+            prev_com[i],
+            applied[i],
+            effort,
+            weights,
+            scales,
+            control_dt,
+            r22,
+            floor_h,
+            min_height,
+            max_tilt,
+            use_non_foot and non_foot[i],
+            diverged[i],
+            t,
+        )
         ev = (mvx - cmd[i, 0]) ** 2 + (mvy - cmd[i, 1]) ** 2
         ew = (wz - cmd[i, 2]) ** 2
-        t = terms[i]
-        t[0] = weights[0] * math.exp(-ez / scales[0] ** 2)
-        t[1] = weights[1] * math.exp(-ec / scales[1] ** 2)
-        t[2] = weights[2] * math.exp(-ej / scales[2] ** 2)
-        t[3] = weights[3] * math.exp(-ef / scales[3] ** 2)
-        t[4] = weights[4] * prog
-        t[5] = 0.0 if done else weights[5]
-        t[6] = -weights[6] * tq / nj
-        t[7] = -weights[7] * en * control_dt
         t[8] = weights[8] * math.exp(-ev / scales[4] ** 2)
         t[9] = weights[9] * math.exp(-ew / scales[5] ** 2)
-        acc = 0.0
-        for a in range(NT):
-            acc += t[a]
-        reward[i] = acc
+        reward[i] = acc + t[8] + t[9]
         terminated[i] = done
         fallen[i] = fl
         tilt[i] = ti

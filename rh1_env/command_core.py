@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 import dynamics as dyn
 
 from ._kernels_v1 import observe_reward_v1_kernel
-from .core import COMMAND_AXES, REWARD_TERMS_V1, EnvConfig, EnvConfigError, leg_mask
+from .core import COMMAND_AXES, REWARD_TERMS_V1, EnvConfig, EnvConfigError, WalkCore, leg_mask
 from .gait import GaitParams
 from .gait.online import AHEAD, RING, OnlineGait
 
@@ -206,18 +206,8 @@ class CommandCore:
         self._next_push[i] = self._push_rng[i].uniform(lo, hi) if cfg.push_impulse[1] > 0 else np.inf
         self.pushes[i] = 0
 
-    def _push_due(self) -> None:
-        """Pushes as in v0 (``WalkCore._push_due``): a horizontal force J / duration on the pelvis."""
-        cfg = self.config
-        due = np.flatnonzero(self.elapsed() >= self._next_push - 1e-9)
-        for i in due:
-            g = self._push_rng[i]
-            J = g.uniform(*cfg.push_impulse)
-            a = g.uniform(0.0, 2.0 * np.pi)
-            f = J / cfg.push_duration * np.array([np.cos(a), np.sin(a), 0.0])
-            self.sim.push(0, f, duration=cfg.push_duration, robots=[int(i)])
-            self._next_push[i] += g.uniform(*cfg.push_interval)
-            self.pushes[i] += 1
+    # pushes as in v0: the same attributes (config, elapsed(), _next_push, _push_rng, sim, pushes)
+    _push_due = WalkCore._push_due
 
     # -- stepping -------------------------------------------------------------------------------------------
     def apply(self, actions: Array) -> NDArray:
