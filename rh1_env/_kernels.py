@@ -23,15 +23,18 @@ def _rel(px: float, py: float, ox: float, oy: float, c: float, s: float):
 
 
 @njit(cache=True)
+def unit_quaternion(st):
+    """The pelvis quaternion (x, y, z, w) of a flat state, normalised."""
+    x, y, z, w = st[3], st[4], st[5], st[6]
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    return x / n, y / n, z / n, w / n
+
+
+@njit(cache=True)
 def pelvis_and_stance(st, m, soles, sf):
     """The third row of the pelvis rotation (from its quaternion, normalised) and the stance sole's
     frame (origin x, y, yaw, cos, sin) from the measured sole poses."""
-    x, y, z, w = st[3], st[4], st[5], st[6]
-    n = math.sqrt(x * x + y * y + z * z + w * w)
-    x /= n
-    y /= n
-    z /= n
-    w /= n
+    x, y, z, w = unit_quaternion(st)
     r20 = 2.0 * (x * z - y * w)
     r21 = 2.0 * (y * z + x * w)
     r22 = 1.0 - 2.0 * (x * x + y * y)

@@ -12,7 +12,7 @@ import math
 
 from numba import njit
 
-from ._kernels import _rel, body_observation, pelvis_and_stance, tracking_terms
+from ._kernels import _rel, body_observation, pelvis_and_stance, tracking_terms, unit_quaternion
 
 
 @njit(cache=True)
@@ -91,12 +91,7 @@ def observe_reward_v1_kernel(
             o[76 + 2 * a], o[77 + 2 * a] = _rel(r_ahead[i, ki, a, 0], r_ahead[i, ki, a, 1], ox, oy, c, s)
         o[82], o[83] = _rel(r_mbz[i, ki, 0], r_mbz[i, ki, 1], ox, oy, c, s)
         # measured velocity: COG over the control period, in the pelvis heading frame; yaw rate (world z)
-        x, y, z, w = st[3], st[4], st[5], st[6]
-        n = math.sqrt(x * x + y * y + z * z + w * w)
-        x /= n
-        y /= n
-        z /= n
-        w /= n
+        x, y, z, w = unit_quaternion(st)
         r02 = 2.0 * (x * z + y * w)
         r12 = 2.0 * (y * z - x * w)
         hy = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
