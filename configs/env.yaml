@@ -28,7 +28,7 @@ commands:                      # Rh1Walk-v1: velocity commands (heading frame), 
   wz: [-0.4, 0.4]              # rad/s, + = left turn (draws whose outer foot would step too far are drawn again)
   zero_probability: 0.1        # share of draws that are zero: stand still
   interval: [4.0, 10.0]        # s between redraws
-  start_delay: 0.8             # s from a command given while standing to the first weight shift (0.4: the
+  start_delay: 0.7             # s from a command given while standing to the first weight shift (0.4: the
                                # COG starts so abruptly that the scripted controller falls in 12 % of episodes)
 reward:                        # weights; each term is in info["reward_<name>"]
   zmp: 1.0                     # exp(-|p - p_ref|² / σ_zmp²)

@@ -58,7 +58,7 @@ hold the command and the measured (vx, vy, ωz), ``info["zmp_ref"]``, ``info["co
 
 Standing at the origin facing +x: the generator's first sample (knees bent, COG 0.66 m above
 mid-feet) plus uniform noise of ± ``reset_noise_scale`` on the joint angles and rates, lowered onto
-the floor. A command given while standing starts the walk ``start_delay`` (0.8 s) later: the preview
+the floor. A command given while standing starts the walk ``start_delay`` (0.7 s) later: the preview
 controller needs to see the first weight shift coming (at 0.4 s the COG starts so abruptly that the
 scripted controller falls in 12 % of episodes).
 

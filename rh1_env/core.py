@@ -122,7 +122,7 @@ class EnvConfig:
     command_ranges: dict = field(default_factory=lambda: {"vx": (-0.1, 0.3), "vy": (-0.1, 0.1), "wz": (-0.4, 0.4)})
     command_zero_probability: float = 0.1
     command_interval: tuple = (4.0, 10.0)
-    start_delay: float = 0.8  # s from a command given while standing to the first weight shift
+    start_delay: float = 0.7  # s from a command given while standing to the first weight shift
     min_pelvis_height: float = 0.45
     max_tilt: float = 0.8
     terminate_on_non_foot_contact: bool = True

@@ -132,9 +132,9 @@ SCHEDULE = {
     700: [0.19, 0.0, 0.3],
     1400: [0.0, 0.1, 0.0],
     2100: [0.0, 0.0, 0.0],
-    2800: [0.25, -0.05, -0.2],
-    3500: [-0.1, 0.0, 0.0],
-    4200: [0.0, 0.0, 0.0],
+    3000: [0.25, -0.05, -0.2],
+    3700: [-0.1, 0.0, 0.0],
+    4400: [0.0, 0.0, 0.0],
 }
 
 
@@ -142,7 +142,7 @@ SCHEDULE = {
 def scheduled(model):
     gen = OnlineGait(1, GaitParams.from_yaml(), model, start_delay=0.8)
     gen.reset(0)
-    return play(gen, 5200, SCHEDULE), gen
+    return play(gen, 5400, SCHEDULE), gen
 
 
 def test_command_changes_are_continuous_and_inside_the_support_polygon(scheduled) -> None:
@@ -169,16 +169,16 @@ def test_command_changes_are_continuous_and_inside_the_support_polygon(scheduled
 def test_zero_command_stands_with_the_feet_together_then_walks_again(scheduled) -> None:
     out, _ = scheduled
     p = GaitParams.from_yaml()
-    k = 2790  # 3.45 s after the stop command
+    k = 2990  # 4.45 s after the stop command (from side-stepping at 0.1 m/s: two half steps, then closing)
     feet = out["feet"][k]
     assert np.all(out["contact"][k] > 0.5)
     assert abs(np.linalg.norm(feet[0, :2] - feet[1, :2]) - p.step_width) < 1e-9 and abs(feet[0, 3] - feet[1, 3]) < 1e-12
     mid = 0.5 * (feet[0, :2] + feet[1, :2])
     np.testing.assert_allclose(out["zmp"][k], mid, atol=1e-12)
     assert np.linalg.norm(out["com"][k, :2] - mid) < 2e-3
-    assert np.all(out["contact"][2700:2800] > 0.5)  # standing
-    assert np.any(out["contact"][2800:3600] < 0.5)  # and walking again
-    assert np.linalg.norm(out["com"][3400, :2] - out["com"][2800, :2]) > 0.1
+    assert np.all(out["contact"][2900:3000] > 0.5)  # standing
+    assert np.any(out["contact"][3000:3800] < 0.5)  # and walking again
+    assert np.linalg.norm(out["com"][3600, :2] - out["com"][3000, :2]) > 0.1
 
 
 def test_committed_footsteps_do_not_move(model) -> None:

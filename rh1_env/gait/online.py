@@ -17,7 +17,9 @@ makes the same pattern causally, one 5 ms sample at a time, from a velocity comm
    The planner follows the command through a rate limit (``command_rate``: 1 m/s², 1 m/s²,
    2 rad/s²), so that a sudden change of the plan does not make the preview controller jerk the
    COG (a stop from 0.19 m/s otherwise threw the cart-table ZMP out of the stance foot for 25 ms).
-   A zero command makes the next step a closing step (the swing foot lands beside the stance
+   A zero command makes the next step a closing step (after a step faster than ``CLOSE_FROM``,
+   first a half step: stopping from fast side-stepping in one step threw the cart-table ZMP out of
+   the foot) (the swing foot lands beside the stance
    foot, as the batch planner's last step) and the ZMP then returns to mid-feet: the robot
    stands. A command from standing starts a walk ``start_delay`` later (the preview needs to
    see the first weight shift coming), first swinging the foot on the side of the motion.
@@ -76,7 +78,8 @@ P_MODE, P_K0, P_K1, P_SIDE, P_CLOSE, P_NS = 0, 1, 2, 3, 4, 5
 P_FEET = 6  # left (x, y, yaw) 6:9, right 9:12
 P_TGT = 12  # swing target (x, y, yaw)
 P_A, P_B = 15, 17  # double-support ZMP from A to B
-P_SIZE = 19
+P_PREV = 19  # the command the last committed step was made with (3)
+P_SIZE = 22
 
 # other per-robot state
 S_X = 0  # cart state (3 rows c, ċ, c̈) × (x, y): 0:6, row-major
@@ -121,6 +124,7 @@ PR_RATE = 29  # slew rates of (vx, vy, ωz) (m/s², m/s², rad/s²)
 PR_SIZE = 32
 
 RING = 64  # samples kept per robot (a power of two)
+CLOSE_FROM = (0.08, 0.04, 0.15)  # a closing step may follow a step made at up to (vx, vy, ωz) = this
 N_SEG = 24  # ZMP segments per horizon at most
 AHEAD = (20, 40, 80)  # samples: ZMP reference ahead in the ring (0.1, 0.2, 0.4 s)
 HIST = 16  # placed footsteps kept per robot
@@ -213,10 +217,19 @@ def _advance_phase(ph: np.ndarray, cmd: np.ndarray, par: np.ndarray, tgt: np.nda
             ph[P_K0] = k1
             ph[P_K1] = INF
             return
-        ns = _single_samples(cmd, par)
-        _plan_step(ph, side, cmd, par, ns, tgt)
+        # a step closes only after a slow one; from a faster step a zero command takes a half step first
+        step = ph[P_PREV : P_PREV + 3]
+        slow = abs(step[0]) <= CLOSE_FROM[0] and abs(step[1]) <= CLOSE_FROM[1] and abs(step[2]) <= CLOSE_FROM[2]
+        if _is_zero(cmd, eps) and not slow:
+            for a in range(3):
+                step[a] *= 0.5
+        else:
+            for a in range(3):
+                step[a] = cmd[a]
+        ns = _single_samples(step, par)
+        _plan_step(ph, side, step, par, ns, tgt)
         ph[P_TGT], ph[P_TGT + 1], ph[P_TGT + 2] = tgt[0], tgt[1], tgt[2]
-        ph[P_CLOSE] = 1.0 if _is_zero(cmd, eps) else 0.0
+        ph[P_CLOSE] = 1.0 if _is_zero(step, eps) else 0.0
         ph[P_NS] = ns
         ph[P_MODE] = SINGLE
         ph[P_K0] = k1
@@ -914,7 +927,7 @@ class OnlineGait:
         num: int,
         params: GaitParams | None = None,
         model: dyn.Model | None = None,
-        start_delay: float = 0.8,
+        start_delay: float = 0.7,
         lead: int = 8,
         ff_stride: int = 4,
         ik_iterations: int = 1,
