@@ -21,7 +21,6 @@ def observe_reward_v1_kernel(
     meas,
     nq,
     nfeet,
-    ring,
     slot,
     prev_slot,
     r_q,
@@ -31,7 +30,6 @@ def observe_reward_v1_kernel(
     r_ahead,
     r_feet,
     r_stance,
-    r_phase,
     r_steps,
     stride_phase,
     r_mbz,
@@ -142,4 +140,3 @@ def observe_reward_v1_kernel(
         tilt[i] = ti
         for a in range(3):
             prev_com[i, a] = m[a]
-    _ = ring

@@ -19,7 +19,7 @@ import dynamics as dyn
 from ._kernels_v1 import observe_reward_v1_kernel
 from .core import COMMAND_AXES, REWARD_TERMS_V1, EnvConfig, EnvConfigError, WalkCore, leg_mask
 from .gait import GaitParams
-from .gait.online import AHEAD, RING, OnlineGait
+from .gait.online import RING, OnlineGait
 
 Array = NDArray[np.float64]
 LEAD = 8  # samples the reference is made ahead of the robots (40 ms)
@@ -108,7 +108,6 @@ class CommandCore:
         self._next_push = np.full(N, np.inf)
         self.pushes = np.zeros(N, dtype=np.int64)
         self._rows = np.arange(N)
-        self._ahead = np.array(AHEAD)
         self.footsteps_in_info = True
 
     # -- commands -----------------------------------------------------------------------------------------
@@ -256,7 +255,6 @@ class CommandCore:
             self.sim.measurements,
             self.model.nq,
             2,
-            RING,
             slot,
             prev,
             R["q"],
@@ -266,7 +264,6 @@ class CommandCore:
             R["zmp_ahead"],
             R["feet"],
             R["stance"],
-            R["phase"],
             R["steps"],
             R["stride"][self._rows, slot],
             R["mb_zmp"],
@@ -349,24 +346,6 @@ class CommandCore:
             out[swing[:, f], f, :3] = steps[swing[:, f], 0]
         out[:, 2:, :3] = steps
         out[:, 2:, 3] = 2.0
-        return out
-
-    def support_polygon_ok(self) -> NDArray:
-        """(N,) whether each robot's reference cart-table ZMP lies in its reference support polygon now."""
-        from .gait.footsteps import convex_hull, foot_corners, points_in_convex_polygon
-
-        k = self.sample_index() % RING
-        R = self.gen.rings
-        p = self.params
-        out = np.zeros(self.num_envs, dtype=bool)
-        for i in range(self.num_envs):
-            feet = R["feet"][i, k[i]]
-            on = R["contact"][i, k[i]] > 0.5
-            corners = [
-                foot_corners(f[0], f[1], f[3], p.foot_length, p.foot_width) for f, o in zip(feet, on, strict=True) if o
-            ]
-            poly = convex_hull(np.vstack(corners))
-            out[i] = bool(points_in_convex_polygon(R["cart_zmp"][i, k[i]][None], poly, 1e-9)[0])
         return out
 
 

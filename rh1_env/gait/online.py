@@ -121,7 +121,8 @@ PLAN_MARGIN = 160  # samples planned beyond the horizon, so the plan is remade a
 ) = (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 16, 17, 18, 19)
 PR_JINV = 20  # 3 × 3 inverse of the COG's pelvis-translation Jacobian
 PR_RATE = 29  # slew rates of (vx, vy, ωz) (m/s², m/s², rad/s²)
-PR_SIZE = 32
+PR_CZ = 32  # C[2] = −z_c/g of the cart-table output p = C x (``PreviewController.C``)
+PR_SIZE = 33
 
 RING = 64  # samples kept per robot (a power of two)
 CLOSE_FROM = (0.08, 0.04, 0.15)  # a closing step may follow a step made at up to (vx, vy, ωz) = this
@@ -582,7 +583,7 @@ def _make_sample(
     for ax in range(2):
         r_com[i, slot, ax] = x[ax] + (ox if ax == 0 else oy)
         r_comvel[i, slot, ax] = x[2 + ax]
-        r_cart[i, slot, ax] = x[ax] - zc / 9.81 * x[4 + ax] + (ox if ax == 0 else oy)
+        r_cart[i, slot, ax] = x[ax] + par[PR_CZ] * x[4 + ax] + (ox if ax == 0 else oy)
         r_zmp[i, slot, ax] = zr[ax]
     r_com[i, slot, 2] = zc
     for a in range(3):
@@ -593,18 +594,16 @@ def _make_sample(
         for c in range(3):
             r_steps[i, slot, s, c] = steps[s, c]
     # cart-table update (x and y share the gains)
-    g = par[PR_G]
     gi = par[PR_GI]
     for ax in range(2):
         c0, c1, c2 = x[ax], x[2 + ax], x[4 + ax]
-        e = c0 - zc / 9.81 * c2 - (zr[ax] - (ox if ax == 0 else oy))
+        e = c0 + par[PR_CZ] * c2 - (zr[ax] - (ox if ax == 0 else oy))
         st[S_E + ax] += e
         u = -gi * st[S_E + ax] - (par[PR_GX] * c0 + par[PR_GX + 1] * c1 + par[PR_GX + 2] * c2) - pre[ax]
         dt = par[PR_DT]
         x[ax] = c0 + dt * c1 + 0.5 * dt * dt * c2 + dt**3 / 6.0 * u
         x[2 + ax] = c1 + dt * c2 + 0.5 * dt * dt * u
         x[4 + ax] = c2 + dt * u
-    _ = g
     # feet
     mode = int(ph[P_MODE])
     for s in range(2):
@@ -910,9 +909,6 @@ def advance_serial(n_samples, robots, *args):
         _advance_robot(robots[t], n_samples, *args)
 
 
-PR_G = PR_ZC  # gravity enters through C = [1, 0, −z_c/g] with g = 9.81 (the batch default)
-
-
 class OnlineGait:
     """Online references for ``num`` robots (module doc).
 
@@ -963,7 +959,7 @@ class OnlineGait:
         par[PR_MAXL], par[PR_MAXS], par[PR_MAXT] = p.max_step_length, p.max_side_step, p.max_turn_per_step
         par[PR_DELAY] = round(start_delay / dt)
         par[PR_PROFILE] = 0.0 if p.swing_profile == "cycloid" else 1.0
-        par[PR_ZC], par[PR_GI] = p.com_height, ctrl.Gi
+        par[PR_ZC], par[PR_GI], par[PR_CZ] = p.com_height, ctrl.Gi, ctrl.C[2]
         par[PR_GX : PR_GX + 3] = ctrl.Gx
         par[PR_N], par[PR_STRIDE], par[PR_NITER], par[PR_CMD_EPS] = Nh, ff_stride, ik_iterations, 1e-9
         self.geometry = LegGeometry.from_model(m)
@@ -1002,32 +998,32 @@ class OnlineGait:
         self._steps = np.zeros((N, 2, 3))
 
     # -- set-up --------------------------------------------------------------------------------------------
+    def _standing_com(self, pel: Array) -> Array:
+        """Whole-body COG with the pelvis level at ``pel`` over the standing feet (mid-feet at the origin,
+        heading +x), by the closed-form legs and the cheap COG."""
+        g, w = self._geo, self.params.step_width
+        q = np.zeros(12)
+        work = np.zeros((3, 3, 3))
+        for side in range(2):
+            sole = np.array([0.0, (0.5 if side == 0 else -0.5) * w, 0.0])
+            leg_ik(g, side, pel, np.eye(3), sole, np.eye(3), q, 6 * side, work)
+        out = np.zeros(3)
+        legs_com(g, pel, np.eye(3), q, out, work)
+        return out
+
     def _com_jacobian(self) -> Array:
         """∂COG/∂(pelvis position) with the soles fixed, by central differences at the standing pose."""
-        p, g = self.params, self._geo
-        w = p.step_width
-        Rp = np.eye(3)
-        soles = np.array([[0.0, 0.5 * w, 0.0], [0.0, -0.5 * w, 0.0]])
+        p = self.params
         pel0 = np.array([0.0, 0.0, p.com_height])
-        work = np.zeros((3, 3, 3))
-
-        def com_at(pel: Array) -> Array:
-            q = np.zeros(12)
-            for s in range(2):
-                leg_ik(g, s, pel, Rp, soles[s], np.eye(3), q, 6 * s, work)
-            out = np.zeros(3)
-            legs_com(g, pel, Rp, q, out, work)
-            return out
-
         # find a pelvis height whose COG is at com_height, then differentiate there
         for _ in range(20):
-            pel0[2] += p.com_height - com_at(pel0)[2]
+            pel0[2] += p.com_height - self._standing_com(pel0)[2]
         J = np.zeros((3, 3))
         h = 1e-6
         for c in range(3):
             d = np.zeros(3)
             d[c] = h
-            J[:, c] = (com_at(pel0 + d) - com_at(pel0 - d)) / (2 * h)
+            J[:, c] = (self._standing_com(pel0 + d) - self._standing_com(pel0 - d)) / (2 * h)
         return J
 
     def validate_command(self, command: Array, name: str = "command") -> Array:
@@ -1117,20 +1113,11 @@ class OnlineGait:
 
     def _standing_offset(self) -> Array:
         """The pelvis − COG offset (heading frame) of the standing pose, by Newton steps on the cheap COG."""
-        p, g = self.params, self._geo
-        w = p.step_width
-        Rp = np.eye(3)
-        com_ref = np.array([0.0, 0.0, p.com_height])
+        com_ref = np.array([0.0, 0.0, self.params.com_height])
         off = np.zeros(3)
-        q = np.zeros(12)
-        work = np.zeros((3, 3, 3))
-        out = np.zeros(3)
+        Jinv = self._par[PR_JINV : PR_JINV + 9].reshape(3, 3)
         for _ in range(30):
-            pel = com_ref + off
-            for side in range(2):
-                leg_ik(g, side, pel, Rp, np.array([0.0, (0.5 if side == 0 else -0.5) * w, 0.0]), Rp, q, 6 * side, work)
-            legs_com(g, pel, Rp, q, out, work)
-            off += self._par[PR_JINV : PR_JINV + 9].reshape(3, 3) @ (com_ref - out)
+            off += Jinv @ (com_ref - self._standing_com(com_ref + off))
         return off
 
     def advance(self, n: int) -> None:
