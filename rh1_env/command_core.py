@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 import dynamics as dyn
 
 from ._kernels_v1 import observe_reward_v1_kernel
-from .core import COMMAND_AXES, REWARD_TERMS_V1, EnvConfig, EnvConfigError, WalkCore, leg_mask
+from .core import COMMAND_AXES, REWARD_TERMS_V1, SCALED_TERMS, EnvConfig, EnvConfigError, WalkCore, leg_mask
 from .gait import GaitParams
 from .gait.online import RING, OnlineGait
 
@@ -89,9 +89,7 @@ class CommandCore:
         self._half = 0.5 * (m.q_upper - m.q_lower)
         self.mg = m.total_mass * float(np.linalg.norm(m.gravity))
         self._weights = np.array([cfg.reward_weights[t] for t in REWARD_TERMS_V1])
-        self._scales = np.array(
-            [cfg.reward_scales[t] for t in ("zmp", "com", "joints", "feet", "velocity", "yaw_rate")]
-        )
+        self._scales = np.array([cfg.reward_scales[t] for t in SCALED_TERMS])
         self._obs = np.zeros((N, OBS_SIZE_V1))
         self._terms = np.zeros((N, len(REWARD_TERMS_V1)))
         self._reward = np.zeros(N)

@@ -35,6 +35,7 @@ ACTION_MODES = ("residual", "absolute", "torque")
 REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
 REWARD_TERMS_V1 = (*REWARD_TERMS, "velocity", "yaw_rate")  # Rh1Walk-v1 adds the velocity-tracking terms
 COMMAND_AXES = ("vx", "vy", "wz")
+SCALED_TERMS = ("zmp", "com", "joints", "feet", "velocity", "yaw_rate")  # the exp-kernel terms, with a σ each
 LOOKAHEAD = (0.0, 0.1, 0.2, 0.4)  # s: reference COG and ZMP now and ahead in the observation
 
 
@@ -243,7 +244,7 @@ class EnvConfig:
         if not isinstance(c.reward_scales, dict):
             raise EnvConfigError("reward_scales must be a mapping")
         for key in c.reward_scales:
-            if key not in ("zmp", "com", "joints", "feet", "velocity", "yaw_rate"):
+            if key not in SCALED_TERMS:
                 raise EnvConfigError(f"reward_scales.{key}: unknown term")
         out["reward_scales"] = {
             **EnvConfig().reward_scales,
@@ -497,7 +498,7 @@ class WalkCore:
         self._chunk_k = np.array([round(c * self.control_dt / self.chunks / self.ref_dt) for c in range(self.chunks)])
         self._ahead = self._ahead.astype(np.int64)
         self._weights = np.array([config.reward_weights[t] for t in REWARD_TERMS])
-        self._scales = np.array([config.reward_scales[t] for t in ("zmp", "com", "joints", "feet")])
+        self._scales = np.array([config.reward_scales[t] for t in SCALED_TERMS[:4]])
         self._obs = np.zeros((N, OBS_SIZE))
         self._terms = np.zeros((N, len(REWARD_TERMS)))
         self._reward = np.zeros(N)
