@@ -5,7 +5,7 @@
 The robot, physics, actions and PD of ``Rh1Walk-v0``, with two differences. Each robot follows a
 velocity command (vx, vy, ωz) in its heading frame, redrawn every U(4, 10) s (10 % of draws are
 zero: stand still), or set by hand. And its reference is made online while it walks
-(``rh1_env.gait.online``): footsteps planned from the command (committed at lift-off), the ZMP
+(``rh1_env.gait.online``): footsteps planned from the command (each committed when the foot before it lands), the ZMP
 reference, Kajita's preview control with the gains of the batch generator, swing feet, joint
 references by closed-form leg IK, and the contact-consistent feed-forward, 40 ms ahead of the robot.
 Episodes last 1000 steps (20 s) and end early only by a fall or a diverging simulation. Nothing is

@@ -241,3 +241,83 @@ def test_a_closing_step_ends_in_standing_even_if_a_command_comes_during_it(model
     np.testing.assert_allclose(out["zmp"][stand], mid, atol=1e-12)
     assert np.all(out["contact"][land : stand + round(0.8 / p.dt) - 10] > 0.5)  # stands until the start delay
     assert np.any(out["contact"][stand:] < 0.5)  # then walks again
+
+
+def _outside_support(gen: OnlineGait, k: int) -> np.ndarray:
+    """(N,) how far (m) each robot's cart-table ZMP at sample k lies outside the hull of the soles in
+    contact (≤ 0: inside; a lower bound on the distance when outside a single sole), from the rings."""
+    cz, feet, on = gen.sample("cart_zmp", k), gen.sample("feet", k), gen.sample("contact", k) > 0.5
+    out = np.zeros(gen.num)
+    single = on.sum(1) == 1
+    f = feet[np.arange(gen.num), np.argmax(on, 1)]  # the one sole in contact (single support)
+    d = cz - f[:, :2]
+    c, s_ = np.cos(f[:, 3]), np.sin(f[:, 3])
+    local = np.abs(np.stack([c * d[:, 0] + s_ * d[:, 1], -s_ * d[:, 0] + c * d[:, 1]], 1)) - [0.11, 0.065]
+    out[single] = local[single].max(1)
+    for i in np.flatnonzero(~single):
+        soles = [foot_corners(g[0], g[1], g[3], 0.22, 0.13) for g, o in zip(feet[i], on[i], strict=True) if o]
+        poly = convex_hull(np.vstack(soles))
+        edge = np.roll(poly, -1, 0) - poly
+        rel = cz[i] - poly
+        out[i] = -((edge[:, 0] * rel[:, 1] - edge[:, 1] * rel[:, 0]) / np.linalg.norm(edge, axis=1)).min()
+    return out
+
+
+def test_cart_table_zmp_stays_in_the_support_polygon_under_random_commands(model) -> None:
+    """Commands drawn at the env's pace (every U(4, 10) s, 10 % zero, from the default ranges) for 32 robots
+    × 60 s: the cart-table ZMP of the reference COG never leaves the support polygon. (Committing steps
+    at their lift-off put it out in 20 of these 383 360 samples, up to 6.5 cm: after a command late in
+    a double support.)"""
+    p = GaitParams.from_yaml()
+    N = 32
+    gen = OnlineGait(N, p, model)
+    rng = np.random.default_rng(0)
+    for i in range(N):
+        gen.reset(i)
+    lo = np.array([-0.1, -0.1, -0.4])
+    hi = np.array([0.3, 0.1, 0.4])
+
+    def draw() -> np.ndarray:
+        if rng.uniform() < 0.1:
+            return np.zeros(3)
+        while True:
+            c = rng.uniform(lo, hi)
+            try:
+                gen.check_reach(c)
+                return c
+            except ValueError:
+                continue
+
+    nxt = np.zeros(N)
+    worst = -np.inf
+    for k in range(12000):
+        t = k * p.dt
+        for i in np.flatnonzero(t >= nxt):
+            gen.set_command(draw(), [i])
+            nxt[i] = t + rng.uniform(4.0, 10.0)
+        gen.advance(1)
+        if k >= 20:
+            worst = max(worst, _outside_support(gen, k).max())
+    assert worst <= 1e-9, f"cart-table ZMP {worst * 100:.2f} cm outside the support polygon"
+
+
+def test_a_step_is_committed_when_the_foot_before_it_lands(model) -> None:
+    """A command given in the double support before a lift-off does not move that step: it acts from the
+    step after it."""
+    p = GaitParams.from_yaml()
+    gen = OnlineGait(1, p, model, start_delay=0.8)
+    gen.reset(0, command=[0.19, 0.0, 0.0])
+    k = 0
+    while not (gen.ph[0, 0] == 2 and gen.ph[0, 3] >= 0 and k > 400):  # a double support in mid-walk
+        gen.advance(1)
+        k += 1
+    gen.advance(5)
+    committed = gen.ph[0, 22:25].copy()
+    swing = int(gen.ph[0, 3])
+    gen.set_command([0.0, 0.1, 0.4])
+    while gen.ph[0, 0] != 3:  # its lift-off
+        gen.advance(1)
+    np.testing.assert_array_equal(gen.ph[0, 12:15], committed)
+    while gen.ph[0, 0] == 3:  # it lands where it was committed
+        gen.advance(1)
+    np.testing.assert_allclose(gen.ph[0, 6 + 3 * swing : 9 + 3 * swing], committed, atol=0)

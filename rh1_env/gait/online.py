@@ -5,11 +5,14 @@ makes the same pattern causally, one 5 ms sample at a time, from a velocity comm
 (vx, vy, ωz) per robot in its heading frame that may change at any sample:
 
 1. **Footsteps, planned online.** A step lasts ``t_single`` (single support) + ``t_double``
-   (double support). At lift-off the swing foot's target is committed from the command in
-   force (it never moves after that); every later footstep is re-planned from the current
-   command at every sample. The rule is the batch planner's mid-path (``footsteps.py``): from
-   the stance foot's mid-path point P and heading θ, P' = P + L (cos(θ + δ/2), sin(θ + δ/2)) +
-   λ (−sin(θ + δ/2), cos(θ + δ/2)), θ' = θ + δ, the sole at P' ± (w/2)(−sin θ', cos θ'), with
+   (double support). A step's target is committed from the command in force when the foot
+   before it lands, a double support ahead of its own lift-off (it never moves after that);
+   every later footstep is re-planned from the current command at every sample. Committing at
+   lift-off instead let a command that came late in a double support re-plan the step about to
+   swing, and the preview jerked the cart-table ZMP up to 5 cm out of the support polygon.
+   The rule is the batch planner's mid-path (``footsteps.py``): from the stance foot's mid-path
+   point P and heading θ, P' = P + L (cos(θ + δ/2), sin(θ + δ/2)) + λ (−sin(θ + δ/2), cos(θ + δ/2)),
+   θ' = θ + δ, the sole at P' ± (w/2)(−sin θ', cos θ'), with
    L = vx T, δ = ωz T and, for side steps, λ = 2 vy T on the leading foot's steps and 0 on the
    trailing foot's (so the feet never come closer than ``step_width``), T the step period. When
    a step would exceed ``max_step_length``, ``max_side_step`` or ``max_turn_per_step`` at the
@@ -79,7 +82,8 @@ P_FEET = 6  # left (x, y, yaw) 6:9, right 9:12
 P_TGT = 12  # swing target (x, y, yaw)
 P_A, P_B = 15, 17  # double-support ZMP from A to B
 P_PREV = 19  # the command the last committed step was made with (3)
-P_SIZE = 22
+P_NTGT, P_NCLOSE, P_NNS = 22, 25, 26  # the next step, committed at the landing before its lift-off
+P_SIZE = 27
 
 # other per-robot state
 S_X = 0  # cart state (3 rows c, ċ, c̈) × (x, y): 0:6, row-major
@@ -196,11 +200,31 @@ def _first_swing(cmd: np.ndarray, eps: float) -> int:
 
 
 @njit(cache=True)
+def _commit_step(ph: np.ndarray, side: int, cmd: np.ndarray, par: np.ndarray, tgt: np.ndarray) -> None:
+    """Commit the next step of foot ``side`` from the command (module doc, item 1): its target, period and
+    whether it closes the walk, into P_NTGT, P_NNS, P_NCLOSE."""
+    eps = par[PR_CMD_EPS]
+    # a step closes only after a slow one; from a faster step a zero command takes a half step first
+    step = ph[P_PREV : P_PREV + 3]
+    slow = abs(step[0]) <= CLOSE_FROM[0] and abs(step[1]) <= CLOSE_FROM[1] and abs(step[2]) <= CLOSE_FROM[2]
+    if _is_zero(cmd, eps) and not slow:
+        for a in range(3):
+            step[a] *= 0.5
+    else:
+        for a in range(3):
+            step[a] = cmd[a]
+    ns = _single_samples(step, par)
+    _plan_step(ph, side, step, par, ns, tgt)
+    ph[P_NTGT], ph[P_NTGT + 1], ph[P_NTGT + 2] = tgt[0], tgt[1], tgt[2]
+    ph[P_NCLOSE] = 1.0 if _is_zero(step, eps) else 0.0
+    ph[P_NNS] = ns
+
+
+@njit(cache=True)
 def _advance_phase(ph: np.ndarray, cmd: np.ndarray, par: np.ndarray, tgt: np.ndarray) -> None:
     """Leave the current phase at its end sample k1 for the next one (module doc). STAND never ends here."""
     mode = int(ph[P_MODE])
     k1 = ph[P_K1]
-    eps = par[PR_CMD_EPS]
     if mode == PENDING:
         side = int(ph[P_SIDE])
         st = 1 - side
@@ -211,6 +235,7 @@ def _advance_phase(ph: np.ndarray, cmd: np.ndarray, par: np.ndarray, tgt: np.nda
         ph[P_MODE] = DOUBLE
         ph[P_K0] = k1
         ph[P_K1] = k1 + par[PR_ND]
+        _commit_step(ph, side, cmd, par, tgt)
     elif mode == DOUBLE:
         side = int(ph[P_SIDE])
         if side < 0:
@@ -218,23 +243,13 @@ def _advance_phase(ph: np.ndarray, cmd: np.ndarray, par: np.ndarray, tgt: np.nda
             ph[P_K0] = k1
             ph[P_K1] = INF
             return
-        # a step closes only after a slow one; from a faster step a zero command takes a half step first
-        step = ph[P_PREV : P_PREV + 3]
-        slow = abs(step[0]) <= CLOSE_FROM[0] and abs(step[1]) <= CLOSE_FROM[1] and abs(step[2]) <= CLOSE_FROM[2]
-        if _is_zero(cmd, eps) and not slow:
-            for a in range(3):
-                step[a] *= 0.5
-        else:
-            for a in range(3):
-                step[a] = cmd[a]
-        ns = _single_samples(step, par)
-        _plan_step(ph, side, step, par, ns, tgt)
-        ph[P_TGT], ph[P_TGT + 1], ph[P_TGT + 2] = tgt[0], tgt[1], tgt[2]
-        ph[P_CLOSE] = 1.0 if _is_zero(step, eps) else 0.0
-        ph[P_NS] = ns
+        for c in range(3):
+            ph[P_TGT + c] = ph[P_NTGT + c]
+        ph[P_CLOSE] = ph[P_NCLOSE]
+        ph[P_NS] = ph[P_NNS]
         ph[P_MODE] = SINGLE
         ph[P_K0] = k1
-        ph[P_K1] = k1 + ns
+        ph[P_K1] = k1 + ph[P_NS]
     elif mode == SINGLE:
         side = int(ph[P_SIDE])
         st = 1 - side
@@ -242,7 +257,7 @@ def _advance_phase(ph: np.ndarray, cmd: np.ndarray, par: np.ndarray, tgt: np.nda
             ph[P_FEET + 3 * side + c] = ph[P_TGT + c]
         ph[P_A] = ph[P_FEET + 3 * st]
         ph[P_A + 1] = ph[P_FEET + 3 * st + 1]
-        if ph[P_CLOSE] > 0.5:  # committed at its lift-off: a closing step ends in standing
+        if ph[P_CLOSE] > 0.5:  # committed before its lift-off: a closing step ends in standing
             ph[P_B] = 0.5 * (ph[P_FEET] + ph[P_FEET + 3])
             ph[P_B + 1] = 0.5 * (ph[P_FEET + 1] + ph[P_FEET + 4])
             ph[P_SIDE] = -1.0
@@ -250,6 +265,7 @@ def _advance_phase(ph: np.ndarray, cmd: np.ndarray, par: np.ndarray, tgt: np.nda
             ph[P_B] = ph[P_TGT]
             ph[P_B + 1] = ph[P_TGT + 1]
             ph[P_SIDE] = float(st)
+            _commit_step(ph, st, cmd, par, tgt)
         ph[P_MODE] = DOUBLE
         ph[P_K0] = k1
         ph[P_K1] = k1 + par[PR_ND]
