@@ -5,8 +5,10 @@
     rh1 demo --fixed-gait          # the scripted controller on one precomputed 20-step gait + the two figures
     rh1 view --policy scripted     # Rh1Walk-v1 episodes of a policy (--env v0 for v0), recorded to runs/view/
     rh1 view --policy runs/ppo/best_model.zip --episodes 3 --seed 7
-    rh1 train --config configs/ppo/residual.yaml   # PPO baseline into runs/residual/
-    rh1 eval --ppo agents/pretrained/residual_ppo.zip --episodes 20
+    rh1 train --trainer rsl_rl --config configs/rsl_rl/residual.yaml   # rsl_rl PPO on Rh1Walk-v1
+    rh1 train --config configs/ppo/residual.yaml   # SB3 PPO baseline on Rh1Walk-v0 into runs/residual/
+    rh1 eval --policy scripted zero runs/residual/final_model.pt --episodes 200   # Rh1Walk-v1
+    rh1 eval --env v0 --ppo agents/pretrained/residual_ppo.zip --episodes 20
 
 ``rh1 <command> --help`` lists every option.
 """
@@ -14,33 +16,15 @@
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
+from agents.policies import make_policy
+from agents.progress import Progress
+
 SINK_HELP = "file: write .rrd files (default); spawn: open a local Rerun viewer; serve: gRPC server + web viewer"
-
-
-class Progress:
-    """A one-line progress bar on stderr (redrawn at most 10 times a second)."""
-
-    def __init__(self, label: str, stream=sys.stderr, width: int = 30) -> None:
-        self.label, self.stream, self.width = label, stream, width
-        self.t0 = time.perf_counter()
-        self.last = 0.0
-
-    def __call__(self, done: int, total: int) -> None:
-        now = time.perf_counter()
-        if done < total and now - self.last < 0.1:
-            return
-        self.last = now
-        frac = done / max(total, 1)
-        bar = "#" * int(frac * self.width)
-        end = "\n" if done >= total else ""
-        self.stream.write(f"\r{self.label} [{bar:<{self.width}}] {100 * frac:5.1f} %  {now - self.t0:5.1f} s{end}")
-        self.stream.flush()
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -159,120 +143,6 @@ def _wait() -> None:  # pragma: no cover - interactive
         pass
 
 
-def scripted_gains(spec: str):
-    """``"k_com=0.4,k_zmp=0.4,leak=8"`` → ScriptedPolicy's default :class:`ScriptedGains` with those fields
-    changed; a bad field or value raises ``ValueError`` naming it."""
-    from dataclasses import fields, replace
-
-    from agents.scripted import ScriptedPolicy
-
-    base = ScriptedPolicy.default_gains()
-    known = {f.name: f.type for f in fields(base)}
-    changes = {}
-    for item in filter(None, (x.strip() for x in spec.split(","))):
-        key, eq, val = item.partition("=")
-        key = key.strip()
-        if not eq or key not in known:
-            raise ValueError(f"scripted gains: {item!r} is not FIELD=VALUE with FIELD one of {sorted(known)}")
-        if known[key] in (bool, "bool"):
-            if val.strip().lower() not in ("true", "false"):
-                raise ValueError(f"scripted gains: {key} must be true or false, got {val!r}")
-            changes[key] = val.strip().lower() == "true"
-            continue
-        try:
-            changes[key] = float(val)
-        except ValueError:
-            raise ValueError(f"scripted gains: {key} must be a number, got {val!r}") from None
-        if not np.isfinite(changes[key]) or changes[key] < 0:
-            raise ValueError(f"scripted gains: {key} must be finite and ≥ 0, got {val!r}")
-    return replace(base, **changes)
-
-
-class _SB3Policy:
-    """A stable-baselines3 checkpoint (``.zip``) as obs → action, with its ``VecNormalize`` statistics
-    (``<stem>_vecnormalize.pkl`` or ``vecnormalize.pkl`` beside it) applied to the observations and,
-    if its run config says ``base: scripted``, the scripted controller's action added."""
-
-    def __init__(self, path: Path, env) -> None:
-        import pickle
-
-        from stable_baselines3 import PPO
-
-        from agents.scripted import ScriptedPolicy
-        from agents.train_ppo import run_config_for
-
-        self.model = PPO.load(path, device="cpu")
-        want, have = self.model.observation_space.shape, env.observation_space.shape
-        if want != have:
-            raise ValueError(
-                f"{path}: the policy expects observations of shape {want}, the env gives {have} "
-                "(a Rh1Walk-v0 policy needs --env v0)"
-            )
-        from agents.train_ppo import vecnormalize_path
-
-        stats = vecnormalize_path(path)
-        if not stats.exists():
-            stats = path.with_name("vecnormalize.pkl")
-        self.norm = None
-        if stats.exists():
-            with open(stats, "rb") as fh:
-                vn = pickle.load(fh)
-            self.norm = (vn.obs_rms.mean, np.sqrt(vn.obs_rms.var + vn.epsilon), vn.clip_obs)
-        cfg = run_config_for(path)
-        self.base = ScriptedPolicy(env) if cfg is not None and cfg["base"] == "scripted" else None
-        self.gain = 1.0 if cfg is None else float(cfg["policy_gain"])
-        self.shift_gain = 0.0 if cfg is None else float(cfg["shift_gain"])
-        n_act = env.action_space.shape[0]
-        if self.base is not None:
-            from agents.train_ppo import policy_outputs
-
-            n_act = policy_outputs(n_act, self.gain, self.shift_gain)
-        if self.model.action_space.shape != (n_act,):
-            raise ValueError(
-                f"{path}: the policy gives actions of shape {self.model.action_space.shape}, its run config "
-                f"(base {cfg and cfg['base']}, shift_gain {self.shift_gain:g}) needs ({n_act},)"
-            )
-
-    def __call__(self, obs):
-        raw = obs
-        if self.norm is not None:
-            mean, std, clip = self.norm
-            obs = np.clip((obs - mean) / std, -clip, clip)
-        action, _ = self.model.predict(obs.astype(np.float32), deterministic=True)
-        if self.base is not None:
-            from agents.train_ppo import residual_action
-
-            action = residual_action(self.base, action, raw, self.gain, self.shift_gain)
-        return action
-
-    def reset(self) -> None:
-        if self.base is not None:
-            self.base.reset()
-
-
-def make_policy(name: str, env, seed: int = 0):
-    """``zero``, ``scripted``, ``random`` or the path of an SB3 checkpoint → a callable obs → action.
-    ``scripted:k_com=0.4,k_zmp=0.4,leak=8`` is the scripted controller with other stabiliser gains
-    (:class:`agents.scripted.ScriptedGains` fields; the rest keep ScriptedPolicy's defaults)."""
-    from agents.scripted import ScriptedPolicy
-
-    if name.startswith("scripted:"):
-        return ScriptedPolicy(env, scripted_gains(name.partition(":")[2]))
-    if name == "zero":
-        return lambda obs: np.zeros(env.action_space.shape, dtype=np.float32)
-    if name == "scripted":
-        return ScriptedPolicy(env)
-    if name == "random":
-        rng = np.random.default_rng(seed)
-        return lambda obs: rng.uniform(-1.0, 1.0, env.action_space.shape)
-    path = Path(name)
-    if not path.exists():
-        raise SystemExit(
-            f"--policy: {name!r} is neither zero, scripted, scripted:GAINS, random nor an existing checkpoint file"
-        )
-    return _SB3Policy(path, env)
-
-
 def _view(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
@@ -354,27 +224,68 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--out", type=Path, default=Path("runs/view"), help="output folder (default runs/view)")
     v.add_argument("--sink", choices=("file", "spawn", "serve"), default="file", help=SINK_HELP)
     v.set_defaults(run=_view)
-    from agents import evaluate, train_ppo
-
     t = sub.add_parser(
         "train",
-        help="train a PPO baseline (stable-baselines3) on the native batched env",
-        description=train_ppo.__doc__.strip().splitlines()[0],
+        help="train PPO on the native batched env: rsl_rl on Rh1Walk-v1, or stable-baselines3",
+        description="Train PPO from a YAML config: --trainer rsl_rl (configs/rsl_rl/*.yaml, Rh1Walk-v1) or sb3 "
+        "(configs/ppo/*.yaml, Rh1Walk-v0); the trainer follows the config's folder unless given. TensorBoard logs, "
+        "checkpoints, --resume and a progress bar for both.",
     )
-    train_ppo.add_arguments(t)
-    t.set_defaults(run=train_ppo.run_from_args)
+    t.add_argument("--trainer", choices=("rsl_rl", "sb3"), default=None, help="default: from the config's folder")
+    t.add_argument("--config", type=Path, default=None,
+                   help="YAML (default configs/ppo/residual.yaml for sb3, configs/rsl_rl/scratch.yaml for rsl_rl)")
+    t.add_argument("--name", default=None, help="run name: runs/<name>/ (default: the config's name)")
+    t.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of runs (default runs)")
+    t.add_argument("--timesteps", type=int, default=None, help="sb3: override total_timesteps")
+    t.add_argument("--iterations", type=int, default=None, help="rsl_rl: override max_iterations")
+    t.add_argument("--seed", type=int, default=None, help="override seed")
+    t.add_argument("--resume", type=Path, default=None, help="continue from a checkpoint (.zip sb3, .pt rsl_rl)")
+    t.add_argument("--no-progress", action="store_true", help="no progress bar")
+    t.set_defaults(run=_train)
     e = sub.add_parser(
         "eval",
-        help="compare PPO checkpoints, the scripted controller and the zero residual",
-        description=evaluate.__doc__.strip().splitlines()[0],
+        help="compare controllers on the same seeded episodes: Rh1Walk-v1 (default) or --env v0",
+        description="Rh1Walk-v1 (default): agents.eval_v1, controllers on drawn commands, pushes and floors. "
+        "--env v0: agents.evaluate, on the precomputed gaits. `rh1 eval --env v0 --help` lists v0's options.",
+        add_help=False,
     )
-    evaluate.add_arguments(e)
-    e.set_defaults(run=evaluate.run_from_args)
+    e.add_argument("--env", choices=("v1", "v0"), default="v1")
+    e.set_defaults(run=_eval)
     return ap
 
 
+def _train(args: argparse.Namespace) -> int:
+    trainer = args.trainer or ("rsl_rl" if args.config is not None and args.config.parent.name == "rsl_rl" else "sb3")
+    if trainer == "rsl_rl":
+        from agents import train_rsl as mod
+
+        if args.timesteps is not None:
+            raise SystemExit("--timesteps is for sb3; rsl_rl runs --iterations")
+    else:
+        from agents import train_ppo as mod
+
+        if args.iterations is not None:
+            raise SystemExit("--iterations is for rsl_rl; sb3 runs --timesteps")
+    if args.config is None:
+        args.config = mod.DEFAULT_CONFIG
+    return mod.run_from_args(args)
+
+
+def _eval(args: argparse.Namespace) -> int:
+    from agents import eval_v1, evaluate
+
+    mod = eval_v1 if args.env == "v1" else evaluate
+    ap = argparse.ArgumentParser(prog=f"rh1 eval --env {args.env}", description=mod.__doc__.strip().splitlines()[0])
+    mod.add_arguments(ap)
+    return mod.run_from_args(ap.parse_args(args.rest))
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    args, rest = build_parser().parse_known_args(argv)
+    if args.command == "eval":
+        args.rest = rest
+    elif rest:
+        build_parser().parse_args(argv)  # the usual error for unknown arguments
     if getattr(args, "steps", 1) < 1 or getattr(args, "episodes", 1) < 1:
         raise SystemExit("--steps and --episodes must be ≥ 1")
     return args.run(args)

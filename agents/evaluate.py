@@ -134,7 +134,7 @@ def evaluate(
     condition, whose floor differs per episode, one at a time. The scripted and zero-residual
     numbers are those of one episode at a time, bit for bit; a PPO policy's differ in the 8th
     digit (torch's batched matrix products), and are bit for bit the same for the same batch."""
-    from agents.cli import make_policy
+    from agents.policies import make_policy
     from rh1_env.vector_env import Rh1WalkVectorEnv
 
     if batch < 1:
@@ -315,7 +315,8 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def run_from_args(args: argparse.Namespace) -> int:
-    from agents.cli import Progress, scripted_gains
+    from agents.policies import scripted_gains
+    from agents.progress import Progress
     from agents.train_ppo import learning_curve
 
     controllers = {} if args.no_baselines else {"scripted ZMP": "scripted", "zero residual": "zero"}
@@ -348,12 +349,10 @@ def run_from_args(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m agents.evaluate`` is ``rh1 eval``."""
-    import sys
-
-    from agents.cli import main as rh1
-
-    return rh1(["eval", *(sys.argv[1:] if argv is None else argv)])
+    """``python -m agents.evaluate``: the Rh1Walk-v0 evaluation (``rh1 eval --env v0``)."""
+    ap = argparse.ArgumentParser(prog="python -m agents.evaluate", description=__doc__.strip().splitlines()[0])
+    add_arguments(ap)
+    return run_from_args(ap.parse_args(argv))
 
 
 if __name__ == "__main__":

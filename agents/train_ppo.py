@@ -316,12 +316,10 @@ def run_from_args(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m agents.train_ppo`` is ``rh1 train``."""
-    import sys
-
-    from agents.cli import main as rh1
-
-    return rh1(["train", *(sys.argv[1:] if argv is None else argv)])
+    """``python -m agents.train_ppo`` is ``rh1 train --trainer sb3``."""
+    ap = argparse.ArgumentParser(prog="python -m agents.train_ppo", description=__doc__.strip().splitlines()[0])
+    add_arguments(ap)
+    return run_from_args(ap.parse_args(argv))
 
 
 if __name__ == "__main__":

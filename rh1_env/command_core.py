@@ -19,7 +19,7 @@ import dynamics as dyn
 from ._kernels_v1 import observe_reward_v1_kernel
 from .core import COMMAND_AXES, REWARD_TERMS_V1, SCALED_TERMS, EnvConfig, EnvConfigError, WalkCore, leg_mask
 from .gait import GaitParams
-from .gait.online import RING, OnlineGait
+from .gait.online import RING, OnlineGait, _base_rates
 
 Array = NDArray[np.float64]
 LEAD = 8  # samples the reference is made ahead of the robots (40 ms)
@@ -87,6 +87,8 @@ class CommandCore:
         self.prev_com = np.zeros((N, 3))
         self._mid = 0.5 * (m.q_lower + m.q_upper)
         self._half = 0.5 * (m.q_upper - m.q_lower)
+        self._pose = self.gen._q_nom[7:].copy()  # the nominal standing pose (action_mode pose)
+        self.k0 = np.zeros(N, dtype=np.int64)  # each robot's reference sample at its reset (reference_init)
         self.mg = m.total_mass * float(np.linalg.norm(m.gravity))
         self._weights = np.array([cfg.reward_weights[t] for t in REWARD_TERMS_V1])
         self._scales = np.array([cfg.reward_scales[t] for t in SCALED_TERMS])
@@ -171,7 +173,7 @@ class CommandCore:
 
     def sample_index(self) -> NDArray:
         """(N,) each robot's reference sample now."""
-        return self.steps * self.chunks
+        return self.k0 + self.steps * self.chunks
 
     # -- reset ------------------------------------------------------------------------------------------------
     def reset_robot(self, i: int, rng: np.random.Generator, command: Array | None = None) -> None:
@@ -190,11 +192,23 @@ class CommandCore:
             self._next_cmd[i] = np.inf
         self.gen.reset(i, command=c)
         m = self.model
+        # reference state initialisation (DeepMimic): start t0 ~ U(reference_init) s into the reference walk,
+        # at its pose and velocity (central differences of its samples, as the feed-forward's)
+        k0 = 0
+        lo, hi = cfg.reference_init
+        if hi > 0.0:
+            k0 = round(rng.uniform(lo, hi) / self.ref_dt)
+            if k0 > 0:
+                self.gen.fast_forward(i, k0)
+        self.k0[i] = k0
         noise = cfg.reset_noise_scale
-        q = self.gen.sample("q", 0, [i])[0].copy()
-        q[7:] = np.clip(q[7:] + rng.uniform(-noise, noise, self.nj), m.q_lower, m.q_upper)
+        q = self.gen.sample("q", k0, [i])[0].copy()
         v = np.zeros(m.nv)
-        v[6:] = rng.uniform(-noise, noise, self.nj)
+        if k0 > 0:
+            q0, q2 = self.gen.sample("q", k0 - 1, [i])[0], self.gen.sample("q", k0 + 1, [i])[0]
+            _base_rates(q0, q, q2, 2.0 * self.ref_dt, v)
+        q[7:] = np.clip(q[7:] + rng.uniform(-noise, noise, self.nj), m.q_lower, m.q_upper)
+        v[6:] += rng.uniform(-noise, noise, self.nj)
         self.sim.reset_robot_on_floor(i, q, v)
         self.steps[i] = 0
         self._update_soonest()
@@ -226,6 +240,8 @@ class CommandCore:
             tau = R["tau"][rows, slots] if cfg.feedforward else np.zeros((self.chunks, self.num_envs, self.nj))
             if cfg.action_mode == "residual":
                 target = R["q"][rows, (k + self.lead_k) % RING, 7:] + cfg.residual_scale * a[None]
+            elif cfg.action_mode == "pose":
+                target = np.broadcast_to(self._pose + cfg.residual_scale * a, tau.shape).copy()
             else:
                 target = np.broadcast_to(self._mid + self._half * a, tau.shape).copy()
             diverged = self.sim.step(np.ascontiguousarray(tau), self.n_sub, np.ascontiguousarray(target))

@@ -25,13 +25,14 @@ import dynamics as dyn
 from ._kernels import observe_reward_kernel
 from .gait import GaitParams
 from .gait.feedforward import contact_consistent_feedforward
+from .gait.ik import crouched_configuration
 from .gait.reference import ReferenceGait, generate_reference
 
 Array = NDArray[np.float64]
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"
 ENV_YAML = CONFIG_DIR / "env.yaml"
 
-ACTION_MODES = ("residual", "absolute", "torque")
+ACTION_MODES = ("residual", "absolute", "pose", "torque")
 REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
 REWARD_TERMS_V1 = (*REWARD_TERMS, "velocity", "yaw_rate")  # Rh1Walk-v1 adds the velocity-tracking terms
 COMMAND_AXES = ("vx", "vy", "wz")
@@ -124,6 +125,7 @@ class EnvConfig:
     command_zero_probability: float = 0.1
     command_interval: tuple = (4.0, 10.0)
     start_delay: float = 0.7  # s from a command given while standing to the first weight shift
+    reference_init: tuple = (0.0, 0.0)  # v1: s into the reference walk at which an episode starts, drawn
     min_pelvis_height: float = 0.45
     max_tilt: float = 0.8
     terminate_on_non_foot_contact: bool = True
@@ -263,6 +265,9 @@ class EnvConfig:
         if out["command_interval"][0] <= 0.0:
             raise EnvConfigError(f"commands.interval must be > 0 s, got {list(out['command_interval'])}")
         out["start_delay"] = _num(c.start_delay, "commands.start_delay", 0.0, 10.0)
+        out["reference_init"] = _range(c.reference_init, "reference_init")
+        if not 0.0 <= out["reference_init"][0] <= out["reference_init"][1] <= 20.0:
+            raise EnvConfigError(f"reference_init must be a range within [0, 20] s, got {list(c.reference_init)}")
         return replace(c, **out)
 
 
@@ -485,6 +490,9 @@ class WalkCore:
         self.lead = 0.02  # s, as the scripted controller
         self._mid = 0.5 * (m.q_lower + m.q_upper)
         self._half = 0.5 * (m.q_upper - m.q_lower)
+        self._pose = crouched_configuration(m)[7:]  # the nominal standing pose (action_mode pose)
+        if config.reference_init != (0.0, 0.0):
+            raise EnvConfigError("reference_init: Rh1Walk-v0 starts every episode at its gait's start; use Rh1Walk-v1")
         self.mg = m.total_mass * float(np.linalg.norm(m.gravity))
         self._rows = np.arange(N)
         self._T = np.ones(N, dtype=np.int64)
@@ -622,6 +630,8 @@ class WalkCore:
         if cfg.action_mode == "residual":
             kt = np.minimum(k + self._lead_k, self._T[None, :] - 1)
             target = self._ref["q"][rows, kt] + cfg.residual_scale * a[None]
+        elif cfg.action_mode == "pose":
+            target = np.broadcast_to(self._pose + cfg.residual_scale * a, tau.shape).copy()
         else:
             target = np.broadcast_to(self._mid + self._half * a, tau.shape).copy()
         return self.sim.step(tau, self.n_sub, target)

@@ -117,3 +117,48 @@ def test_bad_yaml_commands_section(tmp_path) -> None:
     path.write_text(yaml.safe_dump(cfg))
     with pytest.raises(EnvConfigError, match=r"commands\.speed"):
         gym.make("Rh1Walk-v1", config=str(path))
+
+
+def test_reference_state_initialisation_starts_on_the_reference_walk() -> None:
+    """reference_init: the episode starts t0 ~ U(range) s into the reference walk, at its pose and velocity:
+    with no reset noise the joints are the reference's and the COG then moves with the reference COG
+    velocity (the generator's cart state, an independent record from the joints' finite differences)."""
+    env = gym.make("Rh1Walk-v1", reference_init=(2.0, 4.0), reset_noise_scale=0.0)
+    env.reset(seed=3, options={"command": [0.2, 0.0, 0.0]})
+    core = env.unwrapped.core
+    k0 = int(core.k0[0])
+    assert 400 <= k0 <= 800
+    q_ref = core.gen.sample("q", k0, [0])[0]
+    np.testing.assert_allclose(core.sim.q[0, 7:], q_ref[7:], atol=1e-12)
+    c0 = core.sim.com()[0].copy()
+    v_ref = core.gen.sample("com_vel", k0, [0])[0]
+    env.step(np.zeros(21))
+    v = (core.sim.com()[0, :2] - c0[:2]) / core.control_dt
+    assert np.linalg.norm(v - v_ref) < 0.06, (v, v_ref)
+    assert np.linalg.norm(v_ref) > 0.1  # mid-walk, not standing
+    with pytest.raises(EnvConfigError, match="reference_init"):
+        gym.make("Rh1Walk-v1", reference_init=(3.0, 1.0))
+    with pytest.raises(EnvConfigError, match="reference_init"):
+        gym.make("Rh1Walk-v0", reference_init=(0.0, 1.0))
+
+
+def test_pose_action_mode_targets_the_standing_pose() -> None:
+    """action_mode pose: PD targets = the nominal standing pose + residual_scale·a, nothing of the reference:
+    a zero action holds the robot near that pose while the reference walks away."""
+    from rh1_env.gait.ik import crouched_configuration
+
+    env = gym.make("Rh1Walk-v1", action_mode="pose", feedforward=False, reset_noise_scale=0.0)
+    env.reset(seed=0, options={"command": [0.2, 0.0, 0.0]})
+    core = env.unwrapped.core
+    pose = crouched_configuration(core.model)[7:]
+    for _ in range(100):  # 2 s
+        _, _, term, _, info = env.step(np.zeros(21))
+        assert not term
+    assert np.abs(core.sim.q[0, 7:] - pose).max() < 0.05
+    assert abs(info["x_position"]) < 0.05  # it did not follow the walking reference
+    a = np.zeros(21)
+    j = core.model.joint_id("l_shoulder_pitch")
+    a[j] = 0.4
+    for _ in range(50):
+        env.step(a)
+    assert abs(core.sim.q[0, 7 + j] - (pose[j] + 0.25 * 0.4)) < 0.02

@@ -321,3 +321,18 @@ def test_a_step_is_committed_when_the_foot_before_it_lands(model) -> None:
     while gen.ph[0, 0] == 3:  # it lands where it was committed
         gen.advance(1)
     np.testing.assert_allclose(gen.ph[0, 6 + 3 * swing : 9 + 3 * swing], committed, atol=0)
+
+
+def test_fast_forward_gives_the_samples_of_making_every_one(model) -> None:
+    """``fast_forward`` (reference state initialisation) leaves out joints and torques except at its end:
+    every sample the environment reads afterwards (frontier − 9 onward) equals that of ``advance``."""
+    gens = [OnlineGait(1, GaitParams.from_yaml(), model) for _ in range(2)]
+    for g in gens:
+        g.reset(0, command=[0.2, 0.05, 0.2])
+    gens[0].advance(800)
+    gens[1].fast_forward(0, 800)
+    front = int(gens[0].frontier[0])
+    assert front == int(gens[1].frontier[0])
+    for name in ("q", "tau", "com", "com_vel", "zmp", "cart_zmp", "feet", "contact", "mb_zmp", "steps"):
+        for k in range(front - 9, front - 4):
+            np.testing.assert_array_equal(gens[0].sample(name, k), gens[1].sample(name, k), err_msg=f"{name}[{k}]")

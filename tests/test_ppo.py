@@ -12,8 +12,8 @@ import pytest
 pytest.importorskip("stable_baselines3")
 
 from agents.cli import main as cli_main
-from agents.cli import make_policy
 from agents.evaluate import evaluate, summarize
+from agents.policies import make_policy
 from agents.train_ppo import learning_curve, load_config, train, vecnormalize_path
 
 TINY = {
@@ -104,7 +104,7 @@ def test_bad_config_fields_are_named(tmp_path, text, match) -> None:
 
 
 def test_cli_eval_writes_tables(tmp_path, capsys) -> None:
-    assert cli_main(["eval", "--episodes", "1", "--conditions", "nominal", "--out", str(tmp_path)]) == 0
+    assert cli_main(["eval", "--env", "v0", "--episodes", "1", "--conditions", "nominal", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "scripted ZMP" in out and "zero residual" in out
     for f in ("results.csv", "results.json", "episodes.csv"):
@@ -218,7 +218,7 @@ def test_the_pelvis_shift_channel_is_added_to_the_policy(tmp_path, gain) -> None
 
 
 def test_scripted_gains_spec() -> None:
-    from agents.cli import scripted_gains
+    from agents.policies import scripted_gains
     from agents.scripted import ScriptedGains, ScriptedPolicy
 
     g = scripted_gains("k_com=0.4, k_zmp=0.4,leak=8")

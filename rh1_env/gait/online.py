@@ -133,6 +133,7 @@ CLOSE_FROM = (0.08, 0.04, 0.15)  # a closing step may follow a step made at up t
 N_SEG = 24  # ZMP segments per horizon at most
 AHEAD = (20, 40, 80)  # samples: ZMP reference ahead in the ring (0.1, 0.2, 0.4 s)
 HIST = 16  # placed footsteps kept per robot
+FULL_TAIL = 48  # fast_forward: samples at its end made with joints and torques (the IK re-converges in ~3)
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -559,8 +560,10 @@ def _make_sample(
     r_q,
     r_steps,
     r_stride,
+    joints,
 ):
-    """Make sample K = st[S_K] of robot i into the rings (module doc, items 1–5)."""
+    """Make sample K = st[S_K] of robot i into the rings (module doc, items 1–5); without ``joints``
+    (a fast-forward) the joint reference (item 5) is left out."""
     K = st[S_K]
     eps = par[PR_CMD_EPS]
     # the command the planner follows moves toward the one given at a bounded rate (module doc, item 1)
@@ -654,6 +657,9 @@ def _make_sample(
             r_stance[i, slot] = 1 - nxt
         else:
             r_stance[i, slot] = 0
+    if not joints:
+        st[S_K] = K + 1
+        return
     # joint reference: level pelvis facing the feet's mean heading, COG on the reference (module doc, item 5)
     yl, yr = r_feet[i, slot, 0, 3], r_feet[i, slot, 1, 3]
     psi = math.atan2(math.sin(yl) + math.sin(yr), math.cos(yl) + math.cos(yr))
@@ -730,6 +736,7 @@ def _base_rates(q0: np.ndarray, q1: np.ndarray, q2: np.ndarray, h: float, out: n
 def _advance_robot(
     i,
     n_samples,
+    n_full,
     ph_all,
     st_all,
     cmd,
@@ -766,7 +773,8 @@ def _advance_robot(
     r_mbz,
 ):
     """Make ``n_samples`` more samples of robot i, torques and the reference motion's own (multibody) ZMP
-    included."""
+    included. Only the last ``n_full`` get joints and torques (a fast-forward: the others' joint and torque
+    ring slots are overwritten before anything reads them; the IK re-converges from its warm start)."""
     nb = topology.shape[0]
     nv = r_q.shape[2] - 1
     nj = r_tau.shape[2]
@@ -805,6 +813,9 @@ def _advance_robot(
     am = np.empty(nv)
     tau = np.empty(nj)
     for _s in range(n_samples):
+        full = _s >= n_samples - n_full
+        if not full:
+            st_all[i, S_FFK] = -1.0  # no torque to interpolate from
         _make_sample(
             i,
             ph_all[i],
@@ -842,10 +853,13 @@ def _advance_robot(
             r_q,
             r_steps,
             r_stride,
+            full,
         )
         K = int(st_all[i, S_K]) - 1  # the sample just made
         m = K - 2
         if m < 0 or m % stride != 0:
+            continue
+        if n_full < n_samples and _s < n_samples - n_full + 4:  # fast-forward: m's neighbours must have joints
             continue
         lo2, lo1, hi1, hi2 = max(m - 2, 0), max(m - 1, 0), m + 1, m + 2
         _base_rates(r_q[i, lo1 % RING], r_q[i, m % RING], r_q[i, hi1 % RING], (hi1 - lo1) * dt, vc)
@@ -912,17 +926,17 @@ def _advance_robot(
 
 
 @njit(cache=True, parallel=True)
-def advance_kernel(n_samples, robots, *args):
+def advance_kernel(n_samples, n_full, robots, *args):
     """``_advance_robot`` for every robot in ``robots``, in parallel (prange)."""
     for t in prange(robots.shape[0]):
-        _advance_robot(robots[t], n_samples, *args)
+        _advance_robot(robots[t], n_samples, n_full, *args)
 
 
 @njit(cache=True)
-def advance_serial(n_samples, robots, *args):
+def advance_serial(n_samples, n_full, robots, *args):
     """``_advance_robot`` for every robot in ``robots`` in turn: one robot pays no thread launch."""
     for t in range(robots.shape[0]):
-        _advance_robot(robots[t], n_samples, *args)
+        _advance_robot(robots[t], n_samples, n_full, *args)
 
 
 class OnlineGait:
@@ -1140,11 +1154,18 @@ class OnlineGait:
         """``n`` more samples for every robot (one compiled call, robots in parallel)."""
         self._advance(int(n), self._all)
 
-    def _advance(self, n: int, robots: NDArray) -> None:
+    def fast_forward(self, i: int, n: int) -> None:
+        """Robot i's next ``n`` samples, its plan, preview and feet exact, but joints and torques only for the
+        last ``FULL_TAIL`` (enough for everything the rings are read for afterwards): reference state
+        initialisation at a time into the walk costs a fifth of making every sample."""
+        self._advance(int(n), np.array([i], dtype=np.int64), full=min(int(n), FULL_TAIL))
+
+    def _advance(self, n: int, robots: NDArray, full: int | None = None) -> None:
         m = self.model
         r = self.rings
         (advance_serial if len(robots) == 1 else advance_kernel)(
             n,
+            n if full is None else full,
             robots,
             self.ph,
             self.st,

@@ -1,0 +1,302 @@
+"""``rh1 eval`` on Rh1Walk-v1: every controller on the same seeded episodes with drawn commands, nominal,
+under pushes and on random floors, and a push-recovery table.
+
+    rh1 eval --policy scripted zero agents/pretrained/rsl_residual.pt --episodes 200 --seed 9000
+    rh1 eval --policy scripted --conditions pushes --push-levels 6 10 14 18 22 --episodes 100
+
+Controllers (``--policy``, several): ``scripted`` (the ZMP stabiliser, ``scripted:GAINS`` with other
+gains), ``zero`` (the reference with PD and feed-forward), rsl_rl checkpoints (``.pt``, played in the env
+settings they were trained with: ``action_mode``, ``residual_scale``, ``feedforward``) and SB3 ones
+(``.zip``). Episode i of a condition has seed ``seed + i`` for every controller: the same commands
+(redrawn every U(4, 10) s), the same pushes, the same floor.
+
+Conditions (``--conditions``):
+
+- ``commands``: the flat default floor;
+- ``pushes``: horizontal pushes on the pelvis of ``--push-impulse`` N·s every ``--push-interval`` s;
+- ``floor``: floor stiffness, damping and friction drawn from ``--floor-*`` ranges, one draw per group of
+  ``--batch`` episodes (the floor is one per batched simulator), from the seed alone.
+
+``--push-levels J1 J2 …``: instead, the ``pushes`` condition at each impulse J (pushes of exactly J N·s).
+
+Per controller and condition (episodes averaged): falls; velocity error |v̄ − v̄_cmd| and yaw-rate error
+over a 1.7 s window (two steps) on the walking time (windows with a non-zero command throughout, until a
+fall); the measured ZMP inside the reference's support polygon (stance sole) in single support; ZMP and
+COG tracking RMS against the reference (horizontal, while on the floor); energy per metre Σ|τ θ̇| Δt / path
+length. Prints a Markdown table (the seeds named) and writes ``results.csv`` and ``results.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from rh1_env.command_env import Rh1WalkV1VectorEnv
+from rh1_env.gait.online import RING
+
+PUSHES = {"push_impulse": (8.0, 12.0), "push_interval": (2.0, 4.0)}
+FLOOR = {"stiffness": (5.0e4, 2.0e5), "damping": (50.0, 200.0), "friction": (0.5, 1.0)}
+POLICY_ENV = ("action_mode", "residual_scale", "feedforward", "kp_leg", "kd_leg", "kp_upper", "kd_upper")
+
+
+@dataclass
+class Row:
+    controller: str
+    condition: str
+    seeds: str
+    episodes: int
+    falls: int
+    velocity_error: float  # m/s
+    yaw_rate_error: float  # rad/s
+    zmp_in_support: float  # fraction of single-support steps
+    zmp_rms: float  # m
+    com_rms: float  # m
+    energy_per_m: float  # J/m
+
+    def markdown(self) -> str:
+        return (
+            f"| {self.controller} | {self.condition} | {self.seeds} | {self.falls} / {self.episodes} "
+            f"({100 * self.falls / self.episodes:.1f} %) | {self.velocity_error:.4f} | {self.yaw_rate_error:.4f} | "
+            f"{100 * self.zmp_in_support:.1f} % | {1000 * self.zmp_rms:.1f} | {1000 * self.com_rms:.1f} | "
+            f"{self.energy_per_m:.0f} |"
+        )
+
+
+HEADER = (
+    "| controller | condition | seeds | falls | velocity error (m/s) | yaw-rate error (rad/s) | "
+    "ZMP in support polygon | ZMP RMS (mm) | COG RMS (mm) | energy (J/m) |\n"
+    "|---|---|---|---|---|---|---|---|---|---|"
+)
+
+
+def policy_env_kwargs(spec: str) -> dict:
+    """The env settings a controller acts in: an rsl_rl checkpoint's run config (``POLICY_ENV`` fields),
+    else the defaults."""
+    if spec.endswith(".pt"):
+        from agents.train_rsl import load_config
+
+        cfg = load_config(Path(spec).parent / "config.yaml")
+        return {k: (tuple(v) if isinstance(v, list) else v) for k, v in cfg["env"].items() if k in POLICY_ENV}
+    return {}
+
+
+def play(
+    spec: str,
+    seeds: list[int],
+    seconds: float = 20.0,
+    window: float = 1.7,
+    floor: dict | None = None,
+    **env_kwargs,
+) -> dict:
+    """One batch: robot i plays the episode of seed ``seeds[i]``; returns per-episode arrays."""
+    from agents.policies import make_policy
+
+    n = len(seeds)
+    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, parallel=n > 1, **policy_env_kwargs(spec), **env_kwargs)
+    env.core.footsteps_in_info = False
+    if floor:
+        env.core.sim.set_floor(**floor)
+    policy = make_policy(spec, env)
+    obs, _ = env.reset(seed=list(seeds))
+    core, sim = env.core, env.core.sim
+    steps = round(seconds / core.control_dt)
+    W = round(window / core.control_dt)
+    com = np.zeros((steps + 1, n, 2))
+    yaw = np.zeros((steps + 1, n))
+    cmd = np.zeros((steps + 1, n, 3))
+    alive = np.ones(n, dtype=bool)
+    end = np.full(n, steps, dtype=np.int64)
+    zin, zn = np.zeros(n), np.zeros(n)
+    ez, ec, ne = np.zeros(n), np.zeros(n), np.zeros(n)
+    energy, path = np.zeros(n), np.zeros(n)
+    rows = np.arange(n)
+    p = core.params
+
+    def snap(t: int) -> None:
+        q = sim.q
+        com[t] = sim.com()[:, :2]
+        yaw[t] = 2.0 * np.arctan2(q[:, 5], q[:, 6])
+        cmd[t] = core.command
+
+    snap(0)
+    s = env.observation_structure
+    for t in range(1, steps + 1):
+        obs, _, term, _, _ = env.step(policy(obs))
+        snap(t)
+        up = alive & ~term
+        k = core.sample_index() % RING
+        R = core.gen.rings
+        on = obs[:, s["foot_force"]].sum(axis=1) > 0
+        zmp = sim.zmp()[:, :2]
+        sel = up & on
+        ez[sel] += np.sum((zmp[sel] - R["zmp"][rows, k][sel]) ** 2, axis=1)
+        ec[up] += np.sum((com[t][up] - R["com"][rows, k][up, :2]) ** 2, axis=1)
+        ne[up] += 1
+        zn_sel = sel & (R["phase"][rows, k] > 0)
+        idx = np.flatnonzero(zn_sel)
+        if len(idx):
+            st = np.where(R["phase"][idx, k[idx]] == 1, 0, 1)
+            f = R["feet"][idx, k[idx], st]  # the stance sole: its rectangle is the support polygon
+            d = zmp[idx] - f[:, :2]
+            c, sn = np.cos(f[:, 3]), np.sin(f[:, 3])
+            lx, ly = c * d[:, 0] + sn * d[:, 1], -sn * d[:, 0] + c * d[:, 1]
+            zin[idx] += (np.abs(lx) <= 0.5 * p.foot_length) & (np.abs(ly) <= 0.5 * p.foot_width)
+            zn[idx] += 1
+        energy[up] += np.sum(np.abs(sim.applied_torque * sim.v[:, 6:]), axis=1)[up] * core.control_dt
+        path[up] += np.linalg.norm(com[t][up] - com[t - 1][up], axis=1)
+        fell = term & alive
+        end[fell] = t
+        alive &= ~term
+    env.close()
+    yaw = np.unwrap(yaw, axis=0)
+    ev_ep, ew_ep = np.full(n, np.nan), np.full(n, np.nan)
+    for i in range(n):
+        ev, ew = [], []
+        for t in range(W, int(end[i]) + 1):
+            c = cmd[t - W + 1 : t + 1, i]
+            if np.any(np.all(np.abs(c) < 1e-12, axis=1)):
+                continue
+            d = com[t, i] - com[t - W, i]
+            h = yaw[t - W // 2, i]
+            vh = np.array([np.cos(h) * d[0] + np.sin(h) * d[1], -np.sin(h) * d[0] + np.cos(h) * d[1]])
+            ev.append(np.linalg.norm(vh / (W * core.control_dt) - c[:, :2].mean(axis=0)))
+            ew.append(abs((yaw[t, i] - yaw[t - W, i]) / (W * core.control_dt) - c[:, 2].mean()))
+        if ev:
+            ev_ep[i], ew_ep[i] = np.mean(ev), np.mean(ew)
+    return {
+        "fell": end < steps,
+        "velocity_error": ev_ep,
+        "yaw_rate_error": ew_ep,
+        "zin": zin,
+        "zn": zn,
+        "ez": ez,
+        "ec": ec,
+        "ne": ne,
+        "energy": energy,
+        "path": path,
+    }
+
+
+def evaluate(
+    controllers: dict[str, str],
+    episodes: int = 200,
+    seed: int = 9000,
+    conditions: tuple[str, ...] = ("commands",),
+    pushes: dict | None = None,
+    floor: dict | None = None,
+    batch: int = 50,
+    seconds: float = 20.0,
+    progress: bool = True,
+) -> list[Row]:
+    """Every controller on every condition (module doc); returns one :class:`Row` each."""
+    from tqdm import tqdm
+
+    pushes = PUSHES if pushes is None else pushes
+    floor = FLOOR if floor is None else floor
+    seeds = list(range(seed, seed + episodes))
+    chunks = [seeds[i : i + batch] for i in range(0, episodes, batch)]
+    bar = tqdm(total=len(conditions) * len(controllers) * episodes, desc="evaluating", unit="episode",
+               disable=not progress)
+    rows = []
+    for cond in conditions:
+        kw: dict = dict(pushes) if cond.startswith("pushes") else {}
+        for name, spec in controllers.items():
+            parts = []
+            for chunk in chunks:
+                fl = None
+                if cond == "floor":  # drawn from the chunk's first seed alone: the same floor for every controller
+                    g = np.random.default_rng([chunk[0], 7])
+                    fl = {k: float(g.uniform(lo, hi)) for k, (lo, hi) in floor.items()}
+                parts.append(play(spec, chunk, seconds, floor=fl, **kw))
+                bar.update(len(chunk))
+            r = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+            rows.append(
+                Row(
+                    controller=name,
+                    condition=cond,
+                    seeds=f"{seed}–{seed + episodes - 1}",
+                    episodes=episodes,
+                    falls=int(r["fell"].sum()),
+                    velocity_error=float(np.nanmean(r["velocity_error"])),
+                    yaw_rate_error=float(np.nanmean(r["yaw_rate_error"])),
+                    zmp_in_support=float(r["zin"].sum() / max(r["zn"].sum(), 1)),
+                    zmp_rms=float(np.sqrt(r["ez"].sum() / max(r["ne"].sum(), 1))),
+                    com_rms=float(np.sqrt(r["ec"].sum() / max(r["ne"].sum(), 1))),
+                    energy_per_m=float(r["energy"].sum() / max(r["path"].sum(), 1e-9)),
+                )
+            )
+    bar.close()
+    return rows
+
+
+def label(spec: str) -> str:
+    return Path(spec).stem if spec.endswith((".pt", ".zip")) else spec
+
+
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--policy", nargs="+", default=["scripted", "zero"],
+                    help="controllers: scripted, scripted:GAINS, zero, rsl_rl .pt or SB3 .zip checkpoints")
+    ap.add_argument("--episodes", type=int, default=200, help="episodes per controller and condition (default 200)")
+    ap.add_argument("--seed", type=int, default=9000, help="seed of the first episode (default 9000, held out)")
+    ap.add_argument("--conditions", nargs="+", choices=("commands", "pushes", "floor"), default=["commands"])
+    ap.add_argument("--push-impulse", type=float, nargs=2, default=PUSHES["push_impulse"], metavar=("LO", "HI"))
+    ap.add_argument("--push-interval", type=float, nargs=2, default=PUSHES["push_interval"], metavar=("LO", "HI"))
+    ap.add_argument("--push-levels", type=float, nargs="+", default=None,
+                    help="push-recovery table: the pushes condition at each of these impulses (N·s)")
+    for k, (lo, hi) in FLOOR.items():
+        ap.add_argument(f"--floor-{k}", type=float, nargs=2, default=(lo, hi), metavar=("LO", "HI"))
+    ap.add_argument("--seconds", type=float, default=20.0, help="episode length (default 20 s)")
+    ap.add_argument("--batch", type=int, default=50, help="episodes played at once (default 50)")
+    ap.add_argument("--out", type=Path, default=Path("runs/eval_v1"), help="results folder (default runs/eval_v1)")
+
+
+def run_from_args(args: argparse.Namespace) -> int:
+    if args.episodes < 1 or args.batch < 1:
+        raise SystemExit("--episodes and --batch must be ≥ 1")
+    controllers = {label(s): s for s in args.policy}
+    floor = {k: tuple(getattr(args, f"floor_{k}")) for k in FLOOR}
+    t0 = time.perf_counter()
+    rows: list[Row] = []
+    if args.push_levels:
+        for J in args.push_levels:
+            pushes = {"push_impulse": (J, J), "push_interval": tuple(args.push_interval)}
+            for r in evaluate(controllers, args.episodes, args.seed, ("pushes",), pushes, floor, args.batch,
+                              args.seconds):
+                r.condition = f"pushes {J:g} N·s"
+                rows.append(r)
+    else:
+        pushes = {"push_impulse": tuple(args.push_impulse), "push_interval": tuple(args.push_interval)}
+        rows = evaluate(controllers, args.episodes, args.seed, tuple(args.conditions), pushes, floor, args.batch,
+                        args.seconds)
+    print(HEADER)
+    for r in rows:
+        print(r.markdown())
+    print(f"{args.seconds:g} s episodes with drawn commands; {time.perf_counter() - t0:.0f} s")
+    args.out.mkdir(parents=True, exist_ok=True)
+    with open(args.out / "results.json", "w") as fh:
+        json.dump([asdict(r) for r in rows], fh, indent=1)
+    with open(args.out / "results.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(asdict(rows[0])))
+        w.writeheader()
+        w.writerows(asdict(r) for r in rows)
+    print(f"written: {args.out / 'results.csv'}, {args.out / 'results.json'}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m agents.eval_v1", description=__doc__.strip().splitlines()[0])
+    add_arguments(ap)
+    return run_from_args(ap.parse_args(argv))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
+
+
+__all__ = ["Row", "evaluate", "play"]

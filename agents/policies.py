@@ -1,0 +1,162 @@
+"""Controllers as policies (batched or single obs → action) for ``rh1 eval`` and ``rh1 view``: the zero
+action, the scripted ZMP stabiliser (with other gains too), SB3 checkpoints (``.zip``) and rsl_rl ones
+(``.pt``). The trainers and the CLI import from here; nothing here imports the CLI."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def scripted_gains(spec: str):
+    """``"k_com=0.4,k_zmp=0.4,leak=8"`` → ScriptedPolicy's default :class:`ScriptedGains` with those fields
+    changed; a bad field or value raises ``ValueError`` naming it."""
+    from dataclasses import fields, replace
+
+    from agents.scripted import ScriptedPolicy
+
+    base = ScriptedPolicy.default_gains()
+    known = {f.name: f.type for f in fields(base)}
+    changes = {}
+    for item in filter(None, (x.strip() for x in spec.split(","))):
+        key, eq, val = item.partition("=")
+        key = key.strip()
+        if not eq or key not in known:
+            raise ValueError(f"scripted gains: {item!r} is not FIELD=VALUE with FIELD one of {sorted(known)}")
+        if known[key] in (bool, "bool"):
+            if val.strip().lower() not in ("true", "false"):
+                raise ValueError(f"scripted gains: {key} must be true or false, got {val!r}")
+            changes[key] = val.strip().lower() == "true"
+            continue
+        try:
+            changes[key] = float(val)
+        except ValueError:
+            raise ValueError(f"scripted gains: {key} must be a number, got {val!r}") from None
+        if not np.isfinite(changes[key]) or changes[key] < 0:
+            raise ValueError(f"scripted gains: {key} must be finite and ≥ 0, got {val!r}")
+    return replace(base, **changes)
+
+
+class SB3Policy:
+    """A stable-baselines3 checkpoint (``.zip``) as obs → action, with its ``VecNormalize`` statistics
+    (``<stem>_vecnormalize.pkl`` or ``vecnormalize.pkl`` beside it) applied to the observations and,
+    if its run config says ``base: scripted``, the scripted controller's action added."""
+
+    def __init__(self, path: Path, env) -> None:
+        import pickle
+
+        from stable_baselines3 import PPO
+
+        from agents.scripted import ScriptedPolicy
+        from agents.train_ppo import run_config_for
+
+        self.model = PPO.load(path, device="cpu")
+        want, have = self.model.observation_space.shape, env.observation_space.shape
+        if want != have:
+            raise ValueError(
+                f"{path}: the policy expects observations of shape {want}, the env gives {have} "
+                "(a Rh1Walk-v0 policy needs --env v0)"
+            )
+        from agents.train_ppo import vecnormalize_path
+
+        stats = vecnormalize_path(path)
+        if not stats.exists():
+            stats = path.with_name("vecnormalize.pkl")
+        self.norm = None
+        if stats.exists():
+            with open(stats, "rb") as fh:
+                vn = pickle.load(fh)
+            self.norm = (vn.obs_rms.mean, np.sqrt(vn.obs_rms.var + vn.epsilon), vn.clip_obs)
+        cfg = run_config_for(path)
+        self.base = ScriptedPolicy(env) if cfg is not None and cfg["base"] == "scripted" else None
+        self.gain = 1.0 if cfg is None else float(cfg["policy_gain"])
+        self.shift_gain = 0.0 if cfg is None else float(cfg["shift_gain"])
+        n_act = env.action_space.shape[0]
+        if self.base is not None:
+            from agents.train_ppo import policy_outputs
+
+            n_act = policy_outputs(n_act, self.gain, self.shift_gain)
+        if self.model.action_space.shape != (n_act,):
+            raise ValueError(
+                f"{path}: the policy gives actions of shape {self.model.action_space.shape}, its run config "
+                f"(base {cfg and cfg['base']}, shift_gain {self.shift_gain:g}) needs ({n_act},)"
+            )
+
+    def __call__(self, obs):
+        raw = obs
+        if self.norm is not None:
+            mean, std, clip = self.norm
+            obs = np.clip((obs - mean) / std, -clip, clip)
+        action, _ = self.model.predict(obs.astype(np.float32), deterministic=True)
+        if self.base is not None:
+            from agents.train_ppo import residual_action
+
+            action = residual_action(self.base, action, raw, self.gain, self.shift_gain)
+        return action
+
+    def reset(self) -> None:
+        if self.base is not None:
+            self.base.reset()
+
+
+def make_policy(name: str, env, seed: int = 0):
+    """``zero``, ``scripted``, ``random``, the path of an SB3 checkpoint (``.zip``) or of an rsl_rl one
+    (``.pt``, with its run's ``config.yaml`` beside it) → a callable obs → action.
+    ``scripted:k_com=0.4,k_zmp=0.4,leak=8`` is the scripted controller with other stabiliser gains
+    (:class:`agents.scripted.ScriptedGains` fields; the rest keep ScriptedPolicy's defaults)."""
+    from agents.scripted import ScriptedPolicy
+
+    if name.startswith("scripted:"):
+        return ScriptedPolicy(env, scripted_gains(name.partition(":")[2]))
+    if name == "zero":
+        return lambda obs: np.zeros(env.action_space.shape, dtype=np.float32)
+    if name == "scripted":
+        return ScriptedPolicy(env)
+    if name == "random":
+        rng = np.random.default_rng(seed)
+        return lambda obs: rng.uniform(-1.0, 1.0, env.action_space.shape)
+    path = Path(name)
+    if not path.exists():
+        raise SystemExit(
+            f"--policy: {name!r} is neither zero, scripted, scripted:GAINS, random nor an existing checkpoint file"
+        )
+    if path.suffix == ".pt":
+        return RslRlPolicy(path, env)
+    return SB3Policy(path, env)
+
+
+class RslRlPolicy:
+    """An rsl_rl checkpoint (``model_<it>.pt`` or ``final_model.pt`` of ``rh1 train --trainer rsl_rl``) as
+    obs → action, deterministic; its run's env settings (``action_mode``, ``residual_scale``, …) must be
+    those of the env it plays in, else ``ValueError`` names the first that differs."""
+
+    def __init__(self, path: Path, env=None) -> None:
+        from agents.train_rsl import RslRlPolicy as _Actor
+
+        self.actor = _Actor(path)
+        if env is not None:
+            cfg = env.unwrapped.config if hasattr(env, "unwrapped") else env.config
+            for key, val in self.actor.env_kwargs.items():
+                if key in ("reference_init", "push_impulse", "push_interval"):  # episode conditions, not the policy's
+                    continue
+                have = getattr(cfg, key, None)
+                if have is not None and not _same(have, val):
+                    raise ValueError(
+                        f"{path}: the policy was trained with {key} = {val!r}, the env has {have!r}; "
+                        f"make the env with the run's env settings (RslRlPolicy.env_kwargs)"
+                    )
+        self.env_kwargs = self.actor.env_kwargs
+
+    def __call__(self, obs):
+        return self.actor(obs)
+
+
+def _same(a, b) -> bool:
+    try:
+        return bool(np.allclose(np.asarray(a, dtype=float), np.asarray(b, dtype=float)))
+    except (TypeError, ValueError):
+        return a == b
+
+
+__all__ = ["RslRlPolicy", "SB3Policy", "make_policy", "scripted_gains"]

@@ -1,0 +1,347 @@
+"""PPO on Rh1Walk-v1 with rsl_rl (``rsl-rl-lib``: the runner of legged_gym, humanoid-gym, Playground).
+
+    rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch.yaml [--name N] [--iterations K] [--resume CKPT]
+
+The env is :class:`rh1_env.rsl_rl_env.RslRlVecEnv`: the native batched Rh1Walk-v1, with an observation
+group ``policy`` for the actor and ``critic`` (the same plus privileged state) for an asymmetric
+critic. The YAML has three parts (``configs/rsl_rl/*.yaml`` document every field):
+
+- run fields: ``seed``, ``n_envs``, ``max_iterations``, ``max_episode_length``, ``torch_threads``,
+  ``init_at_random_ep_len``;
+- ``env``: Rh1Walk-v1 keyword arguments (``configs/env.yaml`` fields: ``action_mode``,
+  ``reference_init``, reward weights, pushes …);
+- ``runner``: rsl_rl's own ``OnPolicyRunner`` train config, passed as it is (``num_steps_per_env``,
+  ``save_interval``, ``obs_groups``, ``algorithm``, ``actor``, ``critic``).
+
+Everything goes to ``runs/<name>/``: ``config.yaml`` as used, rsl_rl's checkpoints ``model_<it>.pt``
+and TensorBoard logs, rsl_rl's console log in ``rsl_rl.log``, and ``curve.csv``: per iteration the
+wall-clock time, env steps, mean episode return and length, and the share of ended episodes that fell.
+``--resume`` continues a checkpoint (model, optimiser, iteration, normaliser); ``curve.csv`` goes on.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import copy
+import csv
+import io
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+DEFAULT_CONFIG = REPO / "configs" / "rsl_rl" / "scratch.yaml"
+RUN_KEYS = {
+    "seed",
+    "n_envs",
+    "max_iterations",
+    "max_minutes",
+    "max_episode_length",
+    "torch_threads",
+    "init_at_random_ep_len",
+}
+RUNNER_KEYS = {"num_steps_per_env", "save_interval", "obs_groups", "algorithm", "actor", "critic"}
+CURVE_FIELDS = ("iteration", "wall_s", "env_steps", "mean_return", "mean_length", "fell", "episodes")
+
+
+def load_config(path: str | Path | dict | None = None) -> dict:
+    """An rsl_rl run's YAML (or the same dict), checked, defaults filled in; errors name the field."""
+    if isinstance(path, dict):
+        cfg, where = copy.deepcopy(path), "config"
+    else:
+        where = str(DEFAULT_CONFIG if path is None else path)
+        with open(where) as fh:
+            cfg = yaml.safe_load(fh)
+    if not isinstance(cfg, dict):
+        raise ValueError(f"{where}: an rsl_rl config must be a mapping")
+    unknown = set(cfg) - RUN_KEYS - {"env", "runner"}
+    if unknown:
+        raise ValueError(f"{where}: unknown field(s) {sorted(unknown)}; known: {sorted(RUN_KEYS | {'env', 'runner'})}")
+    out: dict[str, Any] = {
+        "seed": 0,
+        "n_envs": 64,
+        "max_iterations": 1000,
+        "max_episode_length": 1000,
+        "torch_threads": 2,
+        "init_at_random_ep_len": True,
+        "max_minutes": None,
+        **cfg,
+    }
+    mm = out["max_minutes"]
+    if mm is not None and (isinstance(mm, bool) or not isinstance(mm, (int, float)) or mm <= 0):
+        raise ValueError(f"{where}: max_minutes must be a positive number of minutes or null, got {mm!r}")
+    for key in ("seed", "n_envs", "max_iterations", "max_episode_length", "torch_threads"):
+        v = out[key]
+        if isinstance(v, bool) or not isinstance(v, int) or v < (0 if key == "seed" else 1):
+            kind = "non-negative" if key == "seed" else "positive"
+            raise ValueError(f"{where}: {key} must be a {kind} integer, got {v!r}")
+    if not isinstance(out["init_at_random_ep_len"], bool):
+        raise ValueError(f"{where}: init_at_random_ep_len must be true or false")
+    for key in ("env", "runner"):
+        if not isinstance(out.get(key, {}), dict):
+            raise ValueError(f"{where}: {key} must be a mapping")
+    runner = dict(out.get("runner", {}))
+    unknown = set(runner) - RUNNER_KEYS
+    if unknown:
+        raise ValueError(f"{where}: unknown runner field(s) {sorted(unknown)}; known: {sorted(RUNNER_KEYS)}")
+    missing = {"algorithm", "actor", "critic"} - set(runner)
+    if missing:
+        raise ValueError(f"{where}: runner needs {sorted(missing)} (rsl_rl's class_name and arguments)")
+    for key in ("algorithm", "actor", "critic"):
+        if not isinstance(runner[key], dict) or "class_name" not in runner[key]:
+            raise ValueError(f"{where}: runner.{key} must be a mapping with a class_name")
+    runner.setdefault("num_steps_per_env", 24)
+    runner.setdefault("save_interval", 50)
+    runner.setdefault("obs_groups", {"actor": ["policy"], "critic": ["critic"]})
+    out["runner"] = runner
+    out["env"] = dict(out.get("env", {}))
+    # the env fields are checked by the env itself (EnvConfig names a wrong one)
+    from rh1_env.core import EnvConfig
+
+    try:
+        EnvConfig.from_yaml_and_kwargs(**_env_kwargs(out["env"]))
+    except ValueError as e:
+        raise ValueError(f"{where}: env: {e}") from e
+    return out
+
+
+def _env_kwargs(env: dict) -> dict:
+    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in env.items()}
+
+
+def make_env(cfg: dict, n_envs: int | None = None, seed: int | None = None):
+    from rh1_env.rsl_rl_env import RslRlVecEnv
+
+    n = int(cfg["n_envs"] if n_envs is None else n_envs)
+    return RslRlVecEnv(
+        n,
+        seed=int(cfg["seed"] if seed is None else seed),
+        max_episode_length=int(cfg["max_episode_length"]),
+        parallel=n > 1,
+        **_env_kwargs(cfg["env"]),
+    )
+
+
+def _train_cfg(cfg: dict) -> dict:
+    tc = copy.deepcopy(cfg["runner"])
+    tc.update(logger="tensorboard", check_for_nan=True, run_name=None)
+    return tc
+
+
+class _TimeUp(Exception):
+    """Raised from the iteration callback when ``max_minutes`` of training are spent."""
+
+
+class Curve:
+    """Episode returns, lengths and falls per iteration, from the env's extras (the runner's own
+    buffers hold only the last 100 episodes)."""
+
+    def __init__(self, path: Path, wall0: float = 0.0, steps0: int = 0) -> None:
+        self.path = path
+        self.wall0, self.steps0 = wall0, steps0
+        new = not path.exists()
+        self.fh = open(path, "a", newline="")
+        self.w = csv.writer(self.fh)
+        if new:
+            self.w.writerow(CURVE_FIELDS)
+        self._ret = None
+        self._rets: list[float] = []
+        self._lens: list[float] = []
+        self._fell: list[float] = []
+        self._len = None
+
+    def step(self, reward, done, fell_flags) -> None:
+        r = reward.numpy().astype(float)
+        if self._ret is None:
+            self._ret = np.zeros_like(r)
+            self._len = np.zeros_like(r)
+        self._ret += r
+        self._len += 1
+        d = done.numpy().astype(bool)
+        if d.any():
+            self._rets.extend(self._ret[d].tolist())
+            self._lens.extend(self._len[d].tolist())
+            self._ret[d] = 0.0
+            self._len[d] = 0.0
+        if fell_flags is not None:
+            self._fell.extend(fell_flags.numpy().tolist())
+
+    def row(self, it: int, wall: float, steps: int) -> dict:
+        n = len(self._rets)
+        row = {
+            "iteration": it,
+            "wall_s": round(self.wall0 + wall, 2),
+            "env_steps": self.steps0 + steps,
+            "mean_return": round(float(np.mean(self._rets)), 3) if n else "",
+            "mean_length": round(float(np.mean(self._lens)), 1) if n else "",
+            "fell": round(float(np.mean(self._fell)), 4) if self._fell else "",
+            "episodes": n,
+        }
+        self.w.writerow([row[k] for k in CURVE_FIELDS])
+        self.fh.flush()
+        self._rets, self._lens, self._fell = [], [], []
+        return row
+
+
+def _last_curve(path: Path) -> tuple[float, int]:
+    if not path.exists():
+        return 0.0, 0
+    rows = list(csv.DictReader(open(path)))
+    return (float(rows[-1]["wall_s"]), int(rows[-1]["env_steps"])) if rows else (0.0, 0)
+
+
+def train(
+    config: str | Path | dict | None = None,
+    name: str | None = None,
+    out: str | Path = "runs",
+    iterations: int | None = None,
+    seed: int | None = None,
+    resume: str | Path | None = None,
+    progress: bool = True,
+) -> Path:
+    """Train (or resume) one rsl_rl PPO run on Rh1Walk-v1; returns its folder (module doc)."""
+    import torch
+    from rsl_rl.runners import OnPolicyRunner
+    from tqdm import tqdm
+
+    cfg = load_config(config)
+    if iterations is not None:
+        cfg["max_iterations"] = int(iterations)
+    if seed is not None:
+        cfg["seed"] = int(seed)
+    name = name or (Path(config).stem if isinstance(config, (str, Path)) else "rsl_rl")
+    run = Path(out) / name
+    run.mkdir(parents=True, exist_ok=True)
+    with open(run / "config.yaml", "w") as fh:
+        yaml.safe_dump(cfg, fh, sort_keys=False)
+    torch.set_num_threads(int(cfg["torch_threads"]))
+    torch.manual_seed(int(cfg["seed"]))
+    env = make_env(cfg)
+    console = open(run / "rsl_rl.log", "a")
+    with contextlib.redirect_stdout(console):
+        runner = OnPolicyRunner(env, _train_cfg(cfg), log_dir=str(run), device="cpu")
+        if resume is not None:
+            runner.load(str(resume))
+    wall0, steps0 = _last_curve(run / "curve.csv") if resume is not None else (0.0, 0)
+    if resume is None and (run / "curve.csv").exists():
+        (run / "curve.csv").unlink()
+    curve = Curve(run / "curve.csv", wall0, steps0)
+    n_iter = int(cfg["max_iterations"])
+    per_iter = int(cfg["runner"]["num_steps_per_env"]) * env.num_envs
+    bar = tqdm(total=n_iter, desc=f"rsl_rl PPO {name}", unit="it", disable=not progress, dynamic_ncols=True)
+
+    # episode statistics from every env step (wrapping the env's step keeps the runner untouched)
+    env_step = env.step
+
+    def step(actions):
+        obs, rew, done, extras = env_step(actions)
+        curve.step(rew, done, extras["log"].get("/episode/fell"))
+        return obs, rew, done, extras
+
+    env.step = step  # type: ignore[method-assign]
+    t0 = time.perf_counter()
+    first = [None]
+
+    def on_iteration(r, it, loss, stats) -> None:
+        if first[0] is None:
+            first[0] = it
+        done_it = it - first[0] + 1
+        row = curve.row(it, time.perf_counter() - t0, done_it * per_iter)
+        bar.update(1)
+        if row["mean_return"] != "":
+            bar.set_postfix(ret=row["mean_return"], len=row["mean_length"], fell=row["fell"], refresh=False)
+        if limit is not None and row["wall_s"] - wall0 >= 60.0 * limit:
+            raise _TimeUp
+
+    limit = cfg["max_minutes"]
+    runner.iteration_callbacks.append(on_iteration)
+    log_fn = runner.logger.log
+
+    def quiet_log(*a, **k):  # rsl_rl's per-iteration console block goes to rsl_rl.log; the bar stays clean
+        buf = io.StringIO()
+        with contextlib.redirect_stdout(buf):
+            log_fn(*a, **k)
+        console.write(buf.getvalue())
+        console.flush()
+
+    runner.logger.log = quiet_log  # type: ignore[method-assign]
+    with contextlib.redirect_stdout(console):
+        try:
+            runner.learn(n_iter, init_at_random_ep_len=bool(cfg["init_at_random_ep_len"]) and resume is None)
+        except _TimeUp:  # max_minutes spent: keep what was learnt
+            pass
+    bar.close()
+    wall = time.perf_counter() - t0
+    done = (runner.current_learning_iteration - (first[0] or 0) + 1) * per_iter
+    runner.save(str(run / "final_model.pt"))
+    runner.save(str(run / f"model_{runner.current_learning_iteration}.pt"))
+    with open(run / "train_time.txt", "w") as fh:
+        fh.write(f"{wall:.1f} s for {done} steps ({done / wall:.0f} steps/s) this time; curve.csv: the whole run\n")
+    console.close()
+    env.close()
+    return run
+
+
+class RslRlPolicy:
+    """A trained rsl_rl actor as a batched policy: ``policy(obs) -> actions`` on Rh1Walk-v1 observations
+    (numpy, (N, 105)), deterministic (the Gaussian's mean). Loads ``model_<it>.pt`` or ``final_model.pt``
+    with the run's ``config.yaml`` (beside it)."""
+
+    def __init__(self, checkpoint: str | Path, config: dict | None = None) -> None:
+        import torch
+        from rsl_rl.utils import resolve_class
+        from tensordict import TensorDict
+
+        self.path = Path(checkpoint)
+        cfg = config if config is not None else load_config(self.path.parent / "config.yaml")
+        self.config = cfg
+        actor_cls, actor_cfg = resolve_class(cfg["runner"]["actor"])
+        groups = {"actor": list(cfg["runner"]["obs_groups"]["actor"])}
+        from rh1_env.command_core import OBS_SIZE_V1
+        from rh1_env.rsl_rl_env import PRIVILEGED_SIZE
+
+        sizes = {"policy": OBS_SIZE_V1, "critic": OBS_SIZE_V1 + PRIVILEGED_SIZE}
+        dummy = TensorDict({g: torch.zeros(1, sizes[g]) for g in sizes}, batch_size=[1])
+        self.actor = actor_cls(dummy, groups, "actor", 21, **actor_cfg)
+        state = torch.load(self.path, map_location="cpu", weights_only=False)
+        self.actor.load_state_dict(state["actor_state_dict"])
+        self.actor.eval()
+        self._td = TensorDict
+        self._torch = torch
+        if any(g != "policy" for g in groups["actor"]):
+            raise ValueError(f"{self.path}: the actor must see only the 'policy' group, got {groups['actor']}")
+
+    @property
+    def env_kwargs(self) -> dict:
+        return _env_kwargs(self.config["env"])
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        torch = self._torch
+        x = torch.as_tensor(np.atleast_2d(obs), dtype=torch.float32)
+        with torch.inference_mode():
+            a = self.actor(self._td({"policy": x}, batch_size=[x.shape[0]]))
+        return a.numpy().astype(np.float64).reshape((*np.shape(obs)[:-1], 21))
+
+
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="YAML (default configs/rsl_rl/scratch.yaml)")
+    ap.add_argument("--name", default=None, help="run name: runs/<name>/ (default: the config's name)")
+    ap.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of runs (default runs)")
+    ap.add_argument("--iterations", type=int, default=None, help="override max_iterations")
+    ap.add_argument("--seed", type=int, default=None, help="override seed")
+    ap.add_argument("--resume", type=Path, default=None, help="continue from this checkpoint (model_<it>.pt)")
+    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def run_from_args(args: argparse.Namespace) -> int:
+    run = train(args.config, args.name, args.out, args.iterations, args.seed, args.resume, not args.no_progress)
+    print(f"run: {run}  ({(run / 'train_time.txt').read_text().strip()})")
+    print(f"evaluate it:  rh1 eval --rsl {run / 'final_model.pt'}")
+    return 0
+
+
+__all__ = ["RslRlPolicy", "load_config", "make_env", "train"]

@@ -1,0 +1,125 @@
+"""rsl_rl's ``VecEnv`` over the native batched Rh1Walk-v1 (``rsl-rl-lib`` 5+, TensorDict observations).
+
+    from rh1_env.rsl_rl_env import RslRlVecEnv
+    env = RslRlVecEnv(64, seed=0, action_mode="pose", reference_init=[0.0, 4.0])
+    runner = rsl_rl.runners.OnPolicyRunner(env, train_cfg, log_dir, device="cpu")
+
+N robots step in one compiled call (:class:`rh1_env.command_env.Rh1WalkV1VectorEnv`); this adapter only
+moves arrays into torch. Observation groups (for rsl_rl's ``obs_groups``):
+
+- ``policy``: the 105 numbers of Rh1Walk-v1's observation (``observation_structure``);
+- ``critic``: the same plus :data:`PRIVILEGED` (12 numbers the robot could not measure: the COG velocity,
+  the push force acting now, the 3-D floor force on each foot), for an asymmetric actor-critic.
+
+Episodes end by a fall (terminated) or at ``max_episode_length`` steps (``extras["time_outs"]``, which
+rsl_rl bootstraps); robots that end are reset in the same step (``extras["final_obs"]`` holds their
+last observation). ``episode_length_buf`` is the time-limit counter, so the runner's
+``init_at_random_ep_len`` spreads the first time-outs. ``extras["log"]`` carries the reward terms
+(``/reward/<term>``, per step) and, for the episodes that ended, ``/episode/fell`` (1 fell, 0 timed out).
+Same seed, same numbers: the environment is deterministic; torch on the CPU is too for a given thread
+count.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import torch
+from rsl_rl.env import VecEnv
+from tensordict import TensorDict
+
+from dynamics.simulator import MEAS_FEET
+
+from .command_env import MAX_EPISODE_STEPS_V1, Rh1WalkV1VectorEnv
+from .core import REWARD_TERMS_V1
+
+PRIVILEGED = (
+    ("com_vel", 3, "COG velocity (vx, vy heading frame; ωz of the pelvis), as the velocity reward measures it"),
+    ("push_force", 3, "the push force acting on the pelvis now, world frame / 100 N"),
+    ("foot_forces", 6, "3-D floor force on the left and right foot, world frame / m g"),
+)
+PRIVILEGED_SIZE = sum(n for _, n, _ in PRIVILEGED)
+
+
+class RslRlVecEnv(VecEnv):
+    """N Rh1Walk-v1 robots as an rsl_rl ``VecEnv`` (module doc)."""
+
+    def __init__(
+        self,
+        num_envs: int,
+        seed: int = 0,
+        max_episode_length: int = MAX_EPISODE_STEPS_V1,
+        device: str = "cpu",
+        **env_kwargs: Any,
+    ) -> None:
+        if max_episode_length < 1:
+            raise ValueError(f"max_episode_length must be ≥ 1 step, got {max_episode_length}")
+        self.venv = Rh1WalkV1VectorEnv(num_envs, max_episode_steps=None, autoreset_mode="SameStep", **env_kwargs)
+        self.core = self.venv.core
+        self.core.footsteps_in_info = False  # the recorder's footholds: not needed for learning
+        self.num_envs = int(num_envs)
+        self.num_actions = int(self.venv.single_action_space.shape[0])
+        self.max_episode_length = int(max_episode_length)
+        self.device = device
+        self.cfg = {"env": {k: (list(v) if isinstance(v, tuple) else v) for k, v in env_kwargs.items()}, "seed": seed}
+        self.episode_length_buf = torch.zeros(self.num_envs, dtype=torch.long, device=device)
+        self._mg = float(self.core.mg)
+        obs, _ = self.venv.reset(seed=seed)
+        self._obs = self._group(obs)
+
+    # -- observations ----------------------------------------------------------------------------------
+    def _privileged(self, velocity: np.ndarray) -> np.ndarray:
+        sim = self.core.sim
+        live = (sim.push_time > 0.0)[:, None]
+        push = np.where(live, sim.push_wrench[:, 0, :3], 0.0) / 100.0
+        feet = sim.measurements[:, MEAS_FEET : MEAS_FEET + 6] / self._mg
+        return np.concatenate([velocity, push, feet], axis=1)
+
+    def _group(self, obs: np.ndarray, velocity: np.ndarray | None = None) -> TensorDict:
+        """The observation groups; ``velocity``: the step's measured COG velocity (``info["velocity"]``; a
+        reset robot's is 0)."""
+        vel = np.zeros((self.num_envs, 3)) if velocity is None else velocity
+        policy = torch.from_numpy(np.ascontiguousarray(obs, dtype=np.float32))
+        critic = torch.cat([policy, torch.from_numpy(self._privileged(vel).astype(np.float32))], dim=1)
+        return TensorDict({"policy": policy, "critic": critic}, batch_size=[self.num_envs], device=self.device)
+
+    def get_observations(self) -> TensorDict:
+        return self._obs
+
+    # -- stepping ----------------------------------------------------------------------------------------
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        a = actions.detach().to("cpu", torch.float64).numpy()
+        obs, reward, terminated, _, info = self.venv.step(a)
+        self.episode_length_buf += 1
+        timeout = (self.episode_length_buf.numpy() >= self.max_episode_length) & ~terminated
+        log = {f"/reward/{t}": torch.from_numpy(info[f"reward_{t}"].astype(np.float32)) for t in REWARD_TERMS_V1}
+        final = None
+        if terminated.any() or timeout.any():
+            final = obs.copy()
+            if "final_obs" in info:
+                final[terminated] = info["final_obs"][terminated]
+            if timeout.any():
+                obs_t, _ = self.venv.reset(options={"reset_mask": timeout})
+                obs[timeout] = obs_t[timeout]
+            ended = terminated | timeout
+            log["/episode/fell"] = torch.from_numpy(terminated[ended].astype(np.float32))
+        done = terminated | timeout
+        self.episode_length_buf[torch.from_numpy(done)] = 0
+        vel = np.asarray(info["velocity"], dtype=float)
+        self._obs = self._group(obs, np.where(done[:, None], 0.0, vel))
+        extras: dict[str, Any] = {"time_outs": torch.from_numpy(timeout), "log": log}
+        if final is not None:
+            extras["final_obs"] = self._group(final, vel)
+        return (
+            self._obs,
+            torch.from_numpy(reward.astype(np.float32)),
+            torch.from_numpy(done),
+            extras,
+        )
+
+    def close(self) -> None:
+        self.venv.close()
+
+
+__all__ = ["PRIVILEGED", "PRIVILEGED_SIZE", "RslRlVecEnv"]
