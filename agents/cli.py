@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.policies import make_policy
+from agents.policies import make_policy, policy_env_kwargs
 from agents.progress import Progress
 
 SINK_HELP = "file: write .rrd files (default); spawn: open a local Rerun viewer; serve: gRPC server + web viewer"
@@ -149,7 +149,7 @@ def _view(args: argparse.Namespace) -> int:
     import rh1_env  # noqa: F401  (registers Rh1Walk-v0 and v1)
     from rh1_env.recorder import RerunRecorderWrapper
 
-    env = gym.make(f"Rh1Walk-{args.env}", config=args.config)
+    env = gym.make(f"Rh1Walk-{args.env}", config=args.config, **policy_env_kwargs(args.policy))
     path = None if args.sink != "file" else Path(args.out) / "episode_{episode:03d}.rrd"
     env = RerunRecorderWrapper(env, path, sink=args.sink)
     policy = make_policy(args.policy, env, args.seed)
@@ -214,7 +214,7 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument(
         "--policy",
         default="scripted",
-        help="zero (reference + PD), scripted (the ZMP stabiliser), random, or an SB3 .zip checkpoint",
+        help="zero (reference + PD), scripted (the ZMP stabiliser), random, an rsl_rl .pt or an SB3 .zip checkpoint",
     )
     v.add_argument("--env", choices=("v1", "v0"), default="v1",
                    help="Rh1Walk-v1 (velocity commands, default) or Rh1Walk-v0 (one precomputed gait)")

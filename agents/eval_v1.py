@@ -42,7 +42,6 @@ from rh1_env.gait.online import RING
 
 PUSHES = {"push_impulse": (8.0, 12.0), "push_interval": (2.0, 4.0)}
 FLOOR = {"stiffness": (5.0e4, 2.0e5), "damping": (50.0, 200.0), "friction": (0.5, 1.0)}
-POLICY_ENV = ("action_mode", "residual_scale", "feedforward", "kp_leg", "kd_leg", "kp_upper", "kd_upper")
 
 
 @dataclass
@@ -75,17 +74,6 @@ HEADER = (
 )
 
 
-def policy_env_kwargs(spec: str) -> dict:
-    """The env settings a controller acts in: an rsl_rl checkpoint's run config (``POLICY_ENV`` fields),
-    else the defaults."""
-    if spec.endswith(".pt"):
-        from agents.train_rsl import load_config
-
-        cfg = load_config(Path(spec).parent / "config.yaml")
-        return {k: (tuple(v) if isinstance(v, list) else v) for k, v in cfg["env"].items() if k in POLICY_ENV}
-    return {}
-
-
 def play(
     spec: str,
     seeds: list[int],
@@ -95,7 +83,7 @@ def play(
     **env_kwargs,
 ) -> dict:
     """One batch: robot i plays the episode of seed ``seeds[i]``; returns per-episode arrays."""
-    from agents.policies import make_policy
+    from agents.policies import make_policy, policy_env_kwargs
 
     n = len(seeds)
     env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, parallel=n > 1, **policy_env_kwargs(spec), **env_kwargs)

@@ -126,6 +126,20 @@ def make_policy(name: str, env, seed: int = 0):
     return SB3Policy(path, env)
 
 
+POLICY_ENV = ("action_mode", "residual_scale", "feedforward", "kp_leg", "kd_leg", "kp_upper", "kd_upper")
+
+
+def policy_env_kwargs(spec: str) -> dict:
+    """The env settings a controller acts in (``POLICY_ENV`` fields): an rsl_rl checkpoint's (``.pt``) from its
+    run's ``config.yaml``, else none (the defaults)."""
+    if str(spec).endswith(".pt"):
+        from agents.train_rsl import load_config, run_config_path
+
+        cfg = load_config(run_config_path(spec))
+        return {k: (tuple(v) if isinstance(v, list) else v) for k, v in cfg["env"].items() if k in POLICY_ENV}
+    return {}
+
+
 class RslRlPolicy:
     """An rsl_rl checkpoint (``model_<it>.pt`` or ``final_model.pt`` of ``rh1 train --trainer rsl_rl``) as
     obs → action, deterministic; its run's env settings (``action_mode``, ``residual_scale``, …) must be
@@ -159,4 +173,4 @@ def _same(a, b) -> bool:
         return a == b
 
 
-__all__ = ["RslRlPolicy", "SB3Policy", "make_policy", "scripted_gains"]
+__all__ = ["POLICY_ENV", "RslRlPolicy", "SB3Policy", "make_policy", "policy_env_kwargs", "scripted_gains"]

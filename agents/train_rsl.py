@@ -286,10 +286,52 @@ def train(
     return run
 
 
+def plot_curves(runs: dict[str, str | Path], out: str | Path, smooth: int = 20) -> Path:
+    """PNG of runs' ``curve.csv`` against wall-clock minutes: mean episode return, mean episode length and the
+    share of ended episodes that fell (training episodes, stochastic policy), a ``smooth``-iteration mean."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    for label, run in runs.items():
+        rows = [r for r in csv.DictReader(open(Path(run) / "curve.csv")) if r["mean_return"] != ""]
+        t = np.array([float(r["wall_s"]) for r in rows]) / 60.0
+        k = np.ones(smooth) / smooth
+        for ax, key in zip(axes, ("mean_return", "mean_length", "fell"), strict=True):
+            y = np.array([float(r[key]) if r[key] != "" else np.nan for r in rows])
+            if len(y) >= smooth:
+                ax.plot(t[smooth - 1 :], np.convolve(np.nan_to_num(y), k, mode="valid"), label=label)
+            else:
+                ax.plot(t, y, label=label)
+    axes[0].set_ylabel("episode return")
+    axes[1].set_ylabel("episode length (steps)")
+    axes[2].set_ylabel("ended by a fall")
+    axes[2].set_xlabel("wall-clock training time (min), this 2-core machine")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("rsl_rl PPO on Rh1Walk-v1 (training episodes)")
+    fig.tight_layout()
+    out = Path(out)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def run_config_path(checkpoint: str | Path) -> Path:
+    """The run config of an rsl_rl checkpoint: ``<stem>.yaml`` beside it (a shipped policy), else the run's
+    ``config.yaml`` in its folder."""
+    p = Path(checkpoint)
+    for c in (p.with_suffix(".yaml"), p.parent / "config.yaml"):
+        if c.exists():
+            return c
+    raise FileNotFoundError(f"{p}: no run config ({p.with_suffix('.yaml').name} or config.yaml) beside it")
+
+
 class RslRlPolicy:
     """A trained rsl_rl actor as a batched policy: ``policy(obs) -> actions`` on Rh1Walk-v1 observations
     (numpy, (N, 105)), deterministic (the Gaussian's mean). Loads ``model_<it>.pt`` or ``final_model.pt``
-    with the run's ``config.yaml`` (beside it)."""
+    with its run config (:func:`run_config_path`)."""
 
     def __init__(self, checkpoint: str | Path, config: dict | None = None) -> None:
         import torch
@@ -297,7 +339,7 @@ class RslRlPolicy:
         from tensordict import TensorDict
 
         self.path = Path(checkpoint)
-        cfg = config if config is not None else load_config(self.path.parent / "config.yaml")
+        cfg = config if config is not None else load_config(run_config_path(self.path))
         self.config = cfg
         actor_cls, actor_cfg = resolve_class(cfg["runner"]["actor"])
         groups = {"actor": list(cfg["runner"]["obs_groups"]["actor"])}
@@ -344,4 +386,4 @@ def run_from_args(args: argparse.Namespace) -> int:
     return 0
 
 
-__all__ = ["RslRlPolicy", "load_config", "make_env", "train"]
+__all__ = ["RslRlPolicy", "load_config", "make_env", "plot_curves", "train"]
