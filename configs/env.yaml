@@ -2,8 +2,11 @@
 # (nested sections flatten: reward.zmp -> reward_weights["zmp"]). A wrong field raises an
 # error that names it.
 control_frequency: 50          # Hz: one env step = 1 / 50 s = 20 physics substeps at dt = 1 ms
-action_mode: residual          # residual (targets = reference + scale·a) | absolute (targets in the joint ranges) | torque
-residual_scale: 0.25           # rad at a = ±1, residual mode
+action_mode: residual          # residual (targets = reference + scale·a) | absolute (targets in the joint ranges) |
+                               # pose (targets = the standing pose + scale·a: no reference in the action) | torque
+residual_scale: 0.25           # rad at a = ±1, residual and pose modes
+reference_init: [0.0, 0.0]     # v1: an episode starts t0 ~ U(range) s into its reference walk, at its pose and
+                               # velocity (reference state initialisation, DeepMimic); [0, 0]: standing
 feedforward: true              # add the reference's contact-consistent inverse-dynamics torques (residual, absolute)
 kp_leg: 2000.0                 # joint PD, N·m/rad (legs) — the scripted controller's gains
 kd_leg: 40.0

@@ -14,7 +14,8 @@ generated or cached at reset.
 ## Action space
 
 ``Box(-1, 1, (21,), float32)`` as in v0: by default residual PD targets around the online reference
-θ_ref(t + 20 ms) + ``residual_scale``·a (``action_mode`` residual, absolute or torque).
+θ_ref(t + 20 ms) + ``residual_scale``·a (``action_mode`` residual, absolute, pose or torque; pose: the
+standing pose + ``residual_scale``·a, for policies that learn without the reference in their action).
 
 ## Observation space
 
@@ -81,14 +82,17 @@ per robot. A NaN, a wrong shape or a command beyond reach raises ``ValueError`` 
 ## Arguments
 
 ``gymnasium.make("Rh1Walk-v1", config=None, **kwargs)``: every argument of v0 (``configs/env.yaml``),
-plus ``command_ranges``, ``command_zero_probability``, ``command_interval``, ``start_delay``; the
-``gait`` ranges of v0 are not used. ``render_mode="rerun"`` logs every step (the command and the
+plus ``command_ranges``, ``command_zero_probability``, ``command_interval``, ``start_delay`` and
+``reference_init`` (an episode starts U(range) s into its reference walk, at the reference's pose and
+velocity: reference state initialisation; default [0, 0], standing); the ``gait`` ranges of v0 are not used. ``render_mode="rerun"`` logs every step (the command and the
 measured velocity in ``plots/velocity``).
 
 ## Version history
 
 * v1: velocity commands, online references, 20 s episodes, observation with the command (105 numbers),
-  velocity and yaw-rate rewards.
+  velocity and yaw-rate rewards. Before any release (0.1.0) its footsteps moved from being committed
+  at lift-off to the landing before (references differ after a command change); ``action_mode`` pose
+  and ``reference_init`` were added with defaults that change nothing.
 * v0: one precomputed 8-step gait per episode (``rh1_env.walk_env``).
 """
 

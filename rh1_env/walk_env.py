@@ -17,6 +17,7 @@ clipped. ``action_mode``:
 |---|---|
 | ``residual`` (default) | PD target θ_ref,j(t + 20 ms) + ``residual_scale``·a_j (rad) |
 | ``absolute`` | PD target at the middle of the joint's range + half the range · a_j |
+| ``pose`` | PD target at the nominal standing pose + ``residual_scale``·a_j (rad) |
 | ``torque`` | joint torque effort_limit_j · a_j (no PD, no feed-forward) |
 
 Control runs at ``control_frequency`` (50 Hz); each step runs the physics substeps (1 ms) in

@@ -1,5 +1,5 @@
 # The run config of rsl_residual.pt: rh1 train --trainer rsl_rl --config configs/rsl_rl/residual.yaml
-# (seed 0, 30 min on a 2-core CPU: 5511 iterations, 11.3M env steps). The actor only.
+# (seed 0, 30 min on a 2-core CPU: 7051 iterations, 14.4M env steps). The actor only.
 seed: 0
 n_envs: 64
 max_iterations: 20000
@@ -9,7 +9,7 @@ init_at_random_ep_len: true
 max_minutes: 30
 env:
   action_mode: residual
-  residual_scale: 0.25
+  residual_scale: 0.1
   feedforward: true
   reference_init:
   - 0.0
@@ -50,7 +50,7 @@ runner:
     obs_normalization: true
     distribution_cfg:
       class_name: GaussianDistribution
-      init_std: 0.1
+      init_std: 0.2
   critic:
     class_name: MLPModel
     hidden_dims:

@@ -1,7 +1,8 @@
 # PPO residual on the online reference, Rh1Walk-v1 with rsl_rl: PD targets = reference joints (20 ms
-# ahead) + 0.25 rad · a, with the reference's contact-consistent feed-forward torques, and no scripted
+# ahead) + 0.1 rad · a, with the reference's contact-consistent feed-forward torques, and no scripted
 # stabiliser. The zero action already walks (and falls in half of the episodes); the policy learns
-# the stabilisation. Trained with pushes of 6-14 N·s every 2-6 s.
+# the stabilisation. Trained with pushes of 6-14 N·s every 2-6 s. (With 0.25 rad the first run, seed 0,
+# learnt a gait of its own, 13 cm from the reference COG, and fell in 38 % of held-out episodes.)
 seed: 0
 n_envs: 64
 max_iterations: 20000
@@ -11,7 +12,7 @@ torch_threads: 2
 init_at_random_ep_len: true
 env:
   action_mode: residual
-  residual_scale: 0.25
+  residual_scale: 0.1            # rad at a = ±1: the scripted stabiliser's corrections are 0.01-0.05 rad
   feedforward: true
   reference_init: [0.0, 6.0]
   push_impulse: [6.0, 14.0]
@@ -38,7 +39,7 @@ runner:
     hidden_dims: [256, 128]
     activation: elu
     obs_normalization: true
-    distribution_cfg: {class_name: GaussianDistribution, init_std: 0.1}
+    distribution_cfg: {class_name: GaussianDistribution, init_std: 0.2}
   critic:
     class_name: MLPModel
     hidden_dims: [256, 128]
