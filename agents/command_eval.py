@@ -25,9 +25,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rh1_env.command_env import Rh1WalkV1VectorEnv
-from rh1_env.gait.online import RING
-
 
 @dataclass(frozen=True)
 class CommandMetrics:
@@ -63,99 +60,29 @@ def run(
     progress: bool = True,
     **env_kwargs,
 ) -> CommandMetrics:
-    """Play ``episodes`` episodes (module doc) and return their metrics."""
-    from agents.scripted import ScriptedPolicy
+    """Play ``episodes`` episodes (module doc; ``agents.eval_v1.play`` measures them) and return their metrics."""
+    from tqdm import tqdm
 
-    steps = round(seconds * 50)
-    falls = 0
-    ev_all, ew_all, zin, zn, walk = [], [], 0, 0, []
-    done_eps = 0
-    bar = None
-    if progress:
-        from tqdm import tqdm
+    from agents.eval_v1 import play
 
-        bar = tqdm(total=episodes, desc=f"{policy} on Rh1Walk-v1", unit="episode")
-    while done_eps < episodes:
-        n = min(batch, episodes - done_eps)
-        env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, **env_kwargs)
-        opts = None if constant is None else {"command": np.array(constant, dtype=float)}
-        obs, _ = env.reset(seed=seed + done_eps, options=opts)
-        pol = ScriptedPolicy(env) if policy == "scripted" else None
-        core = env.core
-        W = round(window / core.control_dt)
-        com = np.zeros((steps + 1, n, 2))
-        yaw = np.zeros((steps + 1, n))
-        cmd = np.zeros((steps + 1, n, 3))
-        alive = np.ones(n, dtype=bool)
-        end = np.full(n, steps, dtype=np.int64)
-
-        def snap(t: int, core=core, com=com, yaw=yaw, cmd=cmd) -> None:
-            q = core.sim.q
-            com[t] = core.sim.com()[:, :2]
-            yaw[t] = 2.0 * np.arctan2(q[:, 5], q[:, 6])
-            cmd[t] = core.command
-
-        snap(0)
-        s = env.observation_structure
-        for t in range(1, steps + 1):
-            a = pol(obs) if pol is not None else np.zeros((n, core.nj))
-            obs, _, term, _, _ = env.step(a)
-            snap(t)
-            # ZMP in the reference support polygon, single support only, robots still up
-            k = core.sample_index() % RING
-            R = core.gen.rings
-            ph = R["phase"][np.arange(n), k]
-            sel = np.flatnonzero(alive & (ph > 0) & (obs[:, s["foot_force"]].sum(axis=1) > 0))
-            if len(sel):
-                st = np.where(ph[sel] == 1, 0, 1)
-                f = R["feet"][sel, k[sel], st]  # (m, 4) the stance sole: the support polygon is its rectangle
-                d = core.sim.zmp()[sel, :2] - f[:, :2]
-                c, sn = np.cos(f[:, 3]), np.sin(f[:, 3])
-                lx, ly = c * d[:, 0] + sn * d[:, 1], -sn * d[:, 0] + c * d[:, 1]
-                p = core.params
-                zin += int(np.sum((np.abs(lx) <= 0.5 * p.foot_length) & (np.abs(ly) <= 0.5 * p.foot_width)))
-                zn += len(sel)
-            fell = term & alive
-            end[fell] = t
-            falls += int(fell.sum())
-            alive &= ~term
-        yaw = np.unwrap(yaw, axis=0)
-        for i in range(n):
-            ev, ew, w = [], [], 0
-            for t in range(W, int(end[i]) + 1):
-                c = cmd[t - W + 1 : t + 1, i]
-                if np.any(np.all(np.abs(c) < 1e-12, axis=1)):
-                    continue
-                d = com[t, i] - com[t - W, i]
-                h = yaw[t - W // 2, i]
-                vh = np.array([np.cos(h) * d[0] + np.sin(h) * d[1], -np.sin(h) * d[0] + np.cos(h) * d[1]])
-                vh /= W * core.control_dt
-                ev.append(np.linalg.norm(vh - c[:, :2].mean(axis=0)))
-                ew.append(abs((yaw[t, i] - yaw[t - W, i]) / (W * core.control_dt) - c[:, 2].mean()))
-                w += 1
-            if ev:
-                ev_all.append(np.mean(ev))
-                ew_all.append(np.mean(ew))
-            walk.append(w * core.control_dt)
-        done_eps += n
-        if bar is not None:
-            bar.update(n)
-        env.close()
-    if bar is not None:
-        bar.close()
+    seeds = list(range(seed, seed + episodes))
+    parts = []
+    for i in tqdm(range(0, episodes, batch), desc=f"{policy} on Rh1Walk-v1", unit="batch", disable=not progress):
+        parts.append(play(policy, seeds[i : i + batch], seconds, window, command=constant, **env_kwargs))
+    r = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     return CommandMetrics(
         episodes,
-        falls,
-        float(np.mean(ev_all)) if ev_all else float("nan"),
-        float(np.mean(ew_all)) if ew_all else float("nan"),
-        zin / max(zn, 1),
-        float(np.mean(walk)),
+        int(r["fell"].sum()),
+        float(np.nanmean(r["velocity_error"])) if np.isfinite(r["velocity_error"]).any() else float("nan"),
+        float(np.nanmean(r["yaw_rate_error"])) if np.isfinite(r["yaw_rate_error"]).any() else float("nan"),
+        float(r["zin"].sum() / max(r["zn"].sum(), 1)),
+        float(np.mean(r["walking_s"])),
     )
 
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--policy", choices=("scripted", "zero"), default="scripted")
+    ap.add_argument("--policy", default="scripted", help="scripted, scripted:GAINS, zero or a checkpoint (.pt, .zip)")
     ap.add_argument("--episodes", type=int, default=200)
     ap.add_argument("--seed", type=int, default=1000)
     ap.add_argument("--batch", type=int, default=50)

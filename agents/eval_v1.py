@@ -1,7 +1,7 @@
 """``rh1 eval`` on Rh1Walk-v1: every controller on the same seeded episodes with drawn commands, nominal,
 under pushes and on random floors, and a push-recovery table.
 
-    rh1 eval --policy scripted zero agents/pretrained/rsl_residual.pt --episodes 200 --seed 9000
+    rh1 eval --episodes 200 --seed 11000     # scripted, zero and the shipped agents/pretrained/rsl_residual.pt
     rh1 eval --policy scripted --conditions pushes --push-levels 6 10 14 18 22 --episodes 100
 
 Controllers (``--policy``, several): ``scripted`` (the ZMP stabiliser, ``scripted:GAINS`` with other
@@ -41,6 +41,8 @@ from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.gait.online import RING
 
 PUSHES = {"push_impulse": (8.0, 12.0), "push_interval": (2.0, 4.0)}
+PRETRAINED = sorted(str(p) for p in (Path(__file__).resolve().parent / "pretrained").glob("rsl_*.pt"))
+DEFAULT_POLICIES = ["scripted", "zero", *(p for p in PRETRAINED if Path(p).stem == "rsl_residual")]
 FLOOR = {"stiffness": (5.0e4, 2.0e5), "damping": (50.0, 200.0), "friction": (0.5, 1.0)}
 
 
@@ -80,9 +82,12 @@ def play(
     seconds: float = 20.0,
     window: float = 1.7,
     floor: dict | None = None,
+    command=None,
     **env_kwargs,
 ) -> dict:
-    """One batch: robot i plays the episode of seed ``seeds[i]``; returns per-episode arrays."""
+    """One batch: robot i plays the episode of seed ``seeds[i]`` (``command``: (vx, vy, ωz) held for the
+    whole episode instead of drawn ones); returns per-episode arrays: ``fell``, the velocity and yaw-rate
+    errors (NaN: no walking time), ``walking_s`` and the sums behind the other metrics."""
     from agents.policies import make_policy, policy_env_kwargs
 
     n = len(seeds)
@@ -91,7 +96,7 @@ def play(
     if floor:
         env.core.sim.set_floor(**floor)
     policy = make_policy(spec, env)
-    obs, _ = env.reset(seed=list(seeds))
+    obs, _ = env.reset(seed=list(seeds), options=None if command is None else {"command": np.asarray(command, float)})
     core, sim = env.core, env.core.sim
     steps = round(seconds / core.control_dt)
     W = round(window / core.control_dt)
@@ -100,6 +105,7 @@ def play(
     cmd = np.zeros((steps + 1, n, 3))
     alive = np.ones(n, dtype=bool)
     end = np.full(n, steps, dtype=np.int64)
+    fallen = np.zeros(n, dtype=bool)
     zin, zn = np.zeros(n), np.zeros(n)
     ez, ec, ne = np.zeros(n), np.zeros(n), np.zeros(n)
     energy, path = np.zeros(n), np.zeros(n)
@@ -140,10 +146,11 @@ def play(
         path[up] += np.linalg.norm(com[t][up] - com[t - 1][up], axis=1)
         fell = term & alive
         end[fell] = t
+        fallen |= fell
         alive &= ~term
     env.close()
     yaw = np.unwrap(yaw, axis=0)
-    ev_ep, ew_ep = np.full(n, np.nan), np.full(n, np.nan)
+    ev_ep, ew_ep, walking = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
     for i in range(n):
         ev, ew = [], []
         for t in range(W, int(end[i]) + 1):
@@ -157,8 +164,10 @@ def play(
             ew.append(abs((yaw[t, i] - yaw[t - W, i]) / (W * core.control_dt) - c[:, 2].mean()))
         if ev:
             ev_ep[i], ew_ep[i] = np.mean(ev), np.mean(ew)
+        walking[i] = len(ev) * core.control_dt
     return {
-        "fell": end < steps,
+        "fell": fallen,
+        "walking_s": walking,
         "velocity_error": ev_ep,
         "yaw_rate_error": ew_ep,
         "zin": zin,
@@ -228,8 +237,9 @@ def label(spec: str) -> str:
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--policy", nargs="+", default=["scripted", "zero"],
-                    help="controllers: scripted, scripted:GAINS, zero, rsl_rl .pt or SB3 .zip checkpoints")
+    ap.add_argument("--policy", nargs="+", default=DEFAULT_POLICIES,
+                    help="controllers: scripted, scripted:GAINS, zero, rsl_rl .pt or SB3 .zip checkpoints "
+                    "(default: scripted, zero and the shipped agents/pretrained/rsl_residual.pt)")
     ap.add_argument("--episodes", type=int, default=200, help="episodes per controller and condition (default 200)")
     ap.add_argument("--seed", type=int, default=9000, help="seed of the first episode (default 9000, held out)")
     ap.add_argument("--conditions", nargs="+", choices=("commands", "pushes", "floor"), default=["commands"])
