@@ -13,9 +13,10 @@ critic. The YAML has three parts (``configs/rsl_rl/*.yaml`` document every field
 - ``runner``: rsl_rl's own ``OnPolicyRunner`` train config, passed as it is (``num_steps_per_env``,
   ``save_interval``, ``obs_groups``, ``algorithm``, ``actor``, ``critic``).
 
-Everything goes to ``runs/<name>/``: ``config.yaml`` as used, rsl_rl's checkpoints ``model_<it>.pt``
-and TensorBoard logs, rsl_rl's console log in ``rsl_rl.log``, and ``curve.csv``: per iteration the
-wall-clock time, env steps, mean episode return and length, and the share of ended episodes that fell.
+Everything goes to ``runs/<name>/`` (default ``rsl_<config name>``): ``config.yaml`` as used, rsl_rl's
+checkpoints ``model_<it>.pt`` and TensorBoard logs, rsl_rl's console log in ``rsl_rl.log``, and
+``curve.csv``: per iteration the wall-clock time, env steps, mean episode return and length, and the
+share of ended episodes that fell.
 ``--resume`` continues a checkpoint (model, optimiser, iteration, normaliser); ``curve.csv`` goes on.
 """
 
@@ -213,7 +214,7 @@ def train(
         cfg["max_iterations"] = int(iterations)
     if seed is not None:
         cfg["seed"] = int(seed)
-    name = name or (Path(config).stem if isinstance(config, (str, Path)) else "rsl_rl")
+    name = name or (f"rsl_{Path(config).stem}" if isinstance(config, (str, Path)) else "rsl_rl")
     run = Path(out) / name
     run.mkdir(parents=True, exist_ok=True)
     with open(run / "config.yaml", "w") as fh:
@@ -371,7 +372,7 @@ class RslRlPolicy:
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="YAML (default configs/rsl_rl/scratch.yaml)")
-    ap.add_argument("--name", default=None, help="run name: runs/<name>/ (default: the config's name)")
+    ap.add_argument("--name", default=None, help="run name: runs/<name>/ (default: rsl_<the config's name>)")
     ap.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of runs (default runs)")
     ap.add_argument("--iterations", type=int, default=None, help="override max_iterations")
     ap.add_argument("--seed", type=int, default=None, help="override seed")

@@ -84,7 +84,8 @@ per robot. A NaN, a wrong shape or a command beyond reach raises ``ValueError`` 
 ``gymnasium.make("Rh1Walk-v1", config=None, **kwargs)``: every argument of v0 (``configs/env.yaml``),
 plus ``command_ranges``, ``command_zero_probability``, ``command_interval``, ``start_delay`` and
 ``reference_init`` (an episode starts U(range) s into its reference walk, at the reference's pose and
-velocity: reference state initialisation; default [0, 0], standing); the ``gait`` ranges of v0 are not used. ``render_mode="rerun"`` logs every step (the command and the
+velocity: reference state initialisation; default [0, 0], standing); the ``gait`` ranges of v0 are not
+used. ``render_mode="rerun"`` logs every step (the command and the
 measured velocity in ``plots/velocity``).
 
 ## Version history
