@@ -26,7 +26,6 @@ import argparse
 import contextlib
 import copy
 import csv
-import io
 import time
 from pathlib import Path
 from typing import Any
@@ -191,7 +190,8 @@ class Curve:
 def _last_curve(path: Path) -> tuple[float, int]:
     if not path.exists():
         return 0.0, 0
-    rows = list(csv.DictReader(open(path)))
+    with open(path) as fh:
+        rows = list(csv.DictReader(fh))
     return (float(rows[-1]["wall_s"]), int(rows[-1]["env_steps"])) if rows else (0.0, 0)
 
 
@@ -222,7 +222,7 @@ def train(
     torch.set_num_threads(int(cfg["torch_threads"]))
     torch.manual_seed(int(cfg["seed"]))
     env = make_env(cfg)
-    console = open(run / "rsl_rl.log", "a")
+    console = open(run / "rsl_rl.log", "a", buffering=1)
     with contextlib.redirect_stdout(console):
         runner = OnPolicyRunner(env, _train_cfg(cfg), log_dir=str(run), device="cpu")
         if resume is not None:
@@ -260,16 +260,7 @@ def train(
 
     limit = cfg["max_minutes"]
     runner.iteration_callbacks.append(on_iteration)
-    log_fn = runner.logger.log
-
-    def quiet_log(*a, **k):  # rsl_rl's per-iteration console block goes to rsl_rl.log; the bar stays clean
-        buf = io.StringIO()
-        with contextlib.redirect_stdout(buf):
-            log_fn(*a, **k)
-        console.write(buf.getvalue())
-        console.flush()
-
-    runner.logger.log = quiet_log  # type: ignore[method-assign]
+    # rsl_rl's per-iteration console block goes to rsl_rl.log (line-buffered); the bar stays clean
     with contextlib.redirect_stdout(console):
         try:
             runner.learn(n_iter, init_at_random_ep_len=bool(cfg["init_at_random_ep_len"]) and resume is None)
