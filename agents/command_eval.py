@@ -3,6 +3,7 @@
     python -m agents.command_eval --episodes 200 --seed 1000          # the scripted policy, drawn commands
     python -m agents.command_eval --policy zero --episodes 50
     python -m agents.command_eval --constant 0.19,0,0 --seconds 60 --episodes 4
+    python -m agents.command_eval --breakdown --episodes 100 --seed 100   # where the velocity error comes from
 
 Episodes run ``--batch`` at a time in the native vector env (episode i has seed ``seed + i``).
 Metrics, per episode, then averaged over episodes:
@@ -15,6 +16,12 @@ Metrics, per episode, then averaged over episodes:
 - *yaw-rate error*: |Δψ / window − mean ω_cmd| over the same windows;
 - *ZMP in support polygon*: share of single-support steps whose measured ZMP lies inside the
   reference's support polygon (the stance foot's rectangle).
+
+``--breakdown``: the velocity error's windows sorted by the time since the last command change (and
+whether the walk started from standing), for the robot and for the reference COG itself, each class's
+share of the windows and its contribution to the mean: it tells the planner's lag after a change
+from what a steady command leaves (the sway seen in a turning frame, a window that is not a whole
+stride once steps are shortened).
 """
 
 from __future__ import annotations
@@ -80,6 +87,79 @@ def run(
     )
 
 
+BREAKDOWN_BINS = ((0.0, 1.0), (1.0, 2.0), (2.0, 3.0), (3.0, 5.0), (5.0, np.inf))
+
+
+def breakdown(
+    policy: str = "scripted", episodes: int = 100, seed: int = 100, seconds: float = 20.0, window: float = 1.7
+) -> list[dict]:
+    """The velocity error of ``play`` window by window (module doc), for the robot's COG and the reference's;
+    returns one row per (time-since-change bin, from standing) class."""
+    from agents.policies import make_policy, policy_env_kwargs
+    from rh1_env.command_env import Rh1WalkV1VectorEnv
+    from rh1_env.gait.online import RING
+
+    seeds = list(range(seed, seed + episodes))
+    n = len(seeds)
+    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, parallel=n > 1, **policy_env_kwargs(policy))
+    env.core.footsteps_in_info = False
+    pol = make_policy(policy, env)
+    obs, _ = env.reset(seed=seeds)
+    core, sim, rows = env.core, env.core.sim, np.arange(n)
+    steps, W, dt = round(seconds / core.control_dt), round(window / core.control_dt), core.control_dt
+    com, ref = np.zeros((2, steps + 1, n, 2))
+    yaw, cmd = np.zeros((steps + 1, n)), np.zeros((steps + 1, n, 3))
+    end = np.full(n, steps)
+    for t in range(steps + 1):
+        if t:
+            obs, _, term, _, _ = env.step(pol(obs))
+            end[term & (end == steps)] = t
+        com[t], ref[t] = sim.com()[:, :2], core.gen.rings["com"][rows, core.sample_index() % RING, :2]
+        yaw[t], cmd[t] = 2.0 * np.arctan2(sim.q[:, 5], sim.q[:, 6]), core.command
+    env.close()
+    yaw = np.unwrap(yaw, axis=0)
+    err, since, fromzero = [], [], []
+    for i in range(n):
+        changes = [0, *(t for t in range(1, steps + 1) if np.any(cmd[t, i] != cmd[t - 1, i]))]
+        for t in range(W, int(end[i]) + 1):
+            c = cmd[t - W + 1 : t + 1, i]
+            if np.any(np.all(np.abs(c) < 1e-12, axis=1)):
+                continue
+            h = yaw[t - W // 2, i]
+            rot = np.array([[np.cos(h), np.sin(h)], [-np.sin(h), np.cos(h)]])
+            v = [np.linalg.norm(rot @ (x[t, i] - x[t - W, i]) / (W * dt) - c[:, :2].mean(axis=0)) for x in (com, ref)]
+            last = max(x for x in changes if x <= t)
+            err.append(v)
+            since.append((t - last) * dt)
+            fromzero.append(last == 0 or bool(np.all(np.abs(cmd[last - 1, i]) < 1e-12)))
+    err, since, fromzero = np.array(err), np.array(since), np.array(fromzero)
+    out = [
+        {
+            "since": "all",
+            "from_standing": "",
+            "share": 1.0,
+            "robot": err[:, 0].mean(),
+            "reference": err[:, 1].mean(),
+            "contribution": err[:, 0].mean(),
+        }
+    ]
+    for lo, hi in BREAKDOWN_BINS:
+        for z in (False, True):
+            m = (since >= lo) & (since < hi) & (fromzero == z)
+            if m.any():
+                out.append(
+                    {
+                        "since": f"{lo:g}–{hi:g} s",
+                        "from_standing": "yes" if z else "no",
+                        "share": m.mean(),
+                        "robot": err[m, 0].mean(),
+                        "reference": err[m, 1].mean(),
+                        "contribution": err[m, 0].sum() / len(err),
+                    }
+                )
+    return out
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--policy", default="scripted", help="scripted, scripted:GAINS, zero or a checkpoint (.pt, .zip)")
@@ -89,7 +169,21 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seconds", type=float, default=20.0, help="episode length (s)")
     ap.add_argument("--constant", default=None, help="vx,vy,wz held for every episode instead of drawn commands")
     ap.add_argument("--window", type=float, default=1.7, help="velocity averaging window (s)")
+    ap.add_argument("--breakdown", action="store_true", help="the velocity error by time since a command change")
     args = ap.parse_args(argv)
+    if args.breakdown:
+        t0 = time.perf_counter()
+        print(
+            "| since the last change | from standing | share of windows | robot (m/s) | reference (m/s) | "
+            "contribution (m/s) |\n|---|---|---|---|---|---|"
+        )
+        for r in breakdown(args.policy, args.episodes, args.seed, args.seconds, args.window):
+            print(
+                f"| {r['since']} | {r['from_standing']} | {r['share']:.3f} | {r['robot']:.4f} | "
+                f"{r['reference']:.4f} | {r['contribution']:.4f} |"
+            )
+        print(f"seeds {args.seed}–{args.seed + args.episodes - 1}, {time.perf_counter() - t0:.0f} s")
+        return
     constant = None if args.constant is None else tuple(float(x) for x in args.constant.split(","))
     t0 = time.perf_counter()
     m = run(args.policy, args.episodes, args.seed, args.batch, args.seconds, constant, args.window)
