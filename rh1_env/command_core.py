@@ -2,7 +2,8 @@
 
 :class:`CommandCore` is to ``Rh1Walk-v1`` what :class:`rh1_env.core.WalkCore` is to v0: the single
 env and the native vector env are thin shells over it, so a vector env of N robots gives the
-numbers of N single envs with the same seeds. The physics is :class:`dynamics.BatchSimulator`; the
+numbers of N single envs with the same seeds. The physics is :class:`dynamics.BatchSimulator` (or MuJoCo,
+``backend="mujoco"``, behind the same interface: :mod:`rh1_env.physics`); the
 references come from :class:`rh1_env.gait.online.OnlineGait`, made ``LEAD`` samples (40 ms) ahead
 of the robots, so nothing is generated at reset and nothing is cached.
 """
@@ -14,12 +15,11 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-import dynamics as dyn
-
 from ._kernels_v1 import observe_reward_v1_kernel
 from .core import COMMAND_AXES, REWARD_TERMS_V1, SCALED_TERMS, EnvConfig, EnvConfigError, WalkCore, leg_mask
 from .gait import GaitParams
 from .gait.online import RING, OnlineGait, _base_rates
+from .physics import make_simulator
 
 Array = NDArray[np.float64]
 LEAD = 8  # samples the reference is made ahead of the robots (40 ms)
@@ -60,7 +60,7 @@ class CommandCore:
     def __init__(self, num_envs: int, config: EnvConfig, parallel: bool = True, gait: GaitParams | None = None) -> None:
         self.config = cfg = config
         self.num_envs = N = int(num_envs)
-        self.sim = dyn.BatchSimulator(N, config=cfg.sim_config, parallel=parallel)
+        self.sim = make_simulator(cfg.backend, N, config=cfg.sim_config, parallel=parallel)
         self.model = m = self.sim.model
         self.nj = m.njoints
         leg = leg_mask(m)

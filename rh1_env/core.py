@@ -27,6 +27,7 @@ from .gait import GaitParams
 from .gait.feedforward import contact_consistent_feedforward
 from .gait.ik import crouched_configuration
 from .gait.reference import ReferenceGait, generate_reference
+from .physics import BACKENDS, make_simulator
 
 Array = NDArray[np.float64]
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"
@@ -133,6 +134,7 @@ class EnvConfig:
     push_interval: tuple = (2.0, 4.0)  # s between pushes (the first after one draw too)
     push_duration: float = 0.1  # s over which a push's force acts
     sim_config: Any = None  # a path or dict for dynamics.SimConfig (None: configs/sim.yaml)
+    backend: str = "ours"  # the physics: ours (dynamics.BatchSimulator) | mujoco (rh1_env.mujoco_sim)
 
     @classmethod
     def from_yaml_and_kwargs(cls, config: str | Path | dict | None = None, **kwargs: Any) -> EnvConfig:
@@ -192,6 +194,8 @@ class EnvConfig:
         c = replace(self, **changes)
         out: dict[str, Any] = {}
         out["control_frequency"] = _num(c.control_frequency, "control_frequency", 1.0, 1000.0)
+        if c.backend not in BACKENDS:
+            raise EnvConfigError(f"backend must be one of {BACKENDS}, got {c.backend!r}")
         if c.action_mode not in ACTION_MODES:
             raise EnvConfigError(f"action_mode must be one of {ACTION_MODES}, got {c.action_mode!r}")
         for name in (
@@ -469,7 +473,7 @@ class WalkCore:
     def __init__(self, num_envs: int, config: EnvConfig, parallel: bool = True) -> None:
         self.config = config
         self.num_envs = N = int(num_envs)
-        self.sim = dyn.BatchSimulator(N, config=config.sim_config, parallel=parallel)
+        self.sim = make_simulator(config.backend, N, config=config.sim_config, parallel=parallel)
         self.model = m = self.sim.model
         self.nj = m.njoints
         leg = leg_mask(m)

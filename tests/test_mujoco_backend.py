@@ -1,0 +1,144 @@
+"""Cross-checks of our simulator and the MuJoCo backend (``rh1_env.mujoco_sim``) against each other and
+against closed forms: a drop settling on the soles, a PD stance, a sliding robot, a free fall; and the
+MuJoCo-backed Rh1Walk-v1 (issue 15)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+
+import gymnasium as gym  # noqa: E402
+
+import dynamics as dyn  # noqa: E402
+import rh1_env  # noqa: E402  (registers the environments)
+from rh1_env.core import EnvConfigError  # noqa: E402
+from rh1_env.mujoco_sim import MujocoBatchSimulator, direct_solref  # noqa: E402
+
+G = 9.81
+MASS = 50.0
+
+
+def _sims(**floor):
+    sims = {"ours": dyn.BatchSimulator(1), "mujoco": MujocoBatchSimulator(1)}
+    for s in sims.values():
+        if floor:
+            s.set_floor(**floor)
+    return sims
+
+
+def _stand(s, kp=2000.0, kd=40.0, lift=0.0, v=None):
+    s.set_pd_gains(kp, kd)
+    q = s.standing_configuration()
+    q[2] += lift
+    s.reset_robot(0, q, v)
+    return q
+
+
+@pytest.mark.parametrize("stiffness", [1.0e5, 5.0e4])
+def test_drop_on_soles_settles_to_the_same_height_and_weight(stiffness):
+    """Dropped flat from 2 cm, the robot settles (PD holding home) to the same pelvis height in both (≤ 1 mm),
+    with Σ f_z = m g, and its soles sink the closed-form static depth m g / (8 K_f) (the solref mapping)."""
+    out = {}
+    for name, s in _sims(stiffness=stiffness).items():
+        q = _stand(s, lift=0.02)
+        for _ in range(75):  # 1.5 s
+            assert not s.step(None, 20, q[7:]).any()
+        out[name] = (s.q[0, 2], s.measurements[0, 6], s.sole_poses()[0, :, 2].mean())
+    sink = MASS * G / (8 * stiffness)
+    for name, (_, fz, sole_z) in out.items():
+        assert fz == pytest.approx(MASS * G, rel=2e-3), name
+        assert -sole_z == pytest.approx(sink, rel=0.02), name
+    assert abs(out["ours"][0] - out["mujoco"][0]) < 1e-3
+
+
+def test_pd_stance_holds_the_same_pose():
+    """2 s standing under the env's leg and arm gains: the same pelvis pose and joint angles in both."""
+    leg = rh1_env.core.leg_mask(dyn.rh1_model())
+    kp, kd = np.where(leg, 2000.0, 300.0), np.where(leg, 40.0, 6.0)
+    qs = {}
+    for name, s in _sims().items():
+        q = _stand(s, kp, kd)
+        for _ in range(100):
+            s.step(None, 20, q[7:])
+        qs[name] = s.q[0].copy()
+    a, b = qs["ours"], qs["mujoco"]
+    assert np.abs(a[:3] - b[:3]).max() < 1e-3
+    assert np.abs(a[3:7] - b[3:7]).max() < 1e-3
+    assert np.abs(a[7:] - b[7:]).max() < 2e-3
+
+
+def test_sliding_robot_decelerates_at_mu_g():
+    """Standing on a floor of μ = 0.1 and launched at 0.4 m/s, the whole robot slides: its COG decelerates at
+    μ g (Coulomb, both simulators)."""
+    mu = 0.1
+    for name, s in _sims(friction=mu).items():
+        v = np.zeros(27)
+        v[0] = 0.4
+        q = _stand(s, v=v)
+        x = []
+        for _ in range(250):
+            s.step(None, 1, q[7:])
+            x.append(s.com()[0, 0])
+        vx = np.diff(x) / s.dt
+        t = np.arange(len(vx)) * s.dt
+        sel = (t > 0.05) & (t < 0.2)
+        decel = -np.polyfit(t[sel], vx[sel], 1)[0]
+        assert decel == pytest.approx(mu * G, rel=0.01), name
+
+
+def test_free_fall_matches_the_closed_form():
+    """1 m above the floor, no PD: the COG falls as semi-implicit Euler's exact discrete solution
+    z_n = z_0 − g h² n (n + 1)/2 (both integrators), within g h t / 2 of ½ g t²."""
+    for name, s in _sims().items():
+        _stand(s, kp=0.0, kd=0.0, lift=1.0)
+        z0 = s.com()[0, 2]
+        n, h = 300, s.dt
+        s.step(None, n)
+        dz = z0 - s.com()[0, 2]
+        assert dz == pytest.approx(G * h * h * n * (n + 1) / 2, rel=1e-9), name
+        t = n * h
+        assert abs(dz - 0.5 * G * t * t) <= 0.5 * G * h * t * 1.001, name
+
+
+def test_mujoco_divergence_is_reported_and_state_kept():
+    s = MujocoBatchSimulator(2)
+    q = s.standing_configuration()
+    v = np.zeros(27)
+    v[6 + 12] = 2.0e3  # a knee at 2000 rad/s: beyond simulation.max_speed
+    s.reset_robot(1, q, v)
+    q1 = s.q[1].copy()
+    diverged = s.step(None, 5, q[7:])
+    assert diverged.tolist() == [False, True]
+    assert np.array_equal(s.q[1], q1)
+    assert np.all(np.isfinite(s.states))
+
+
+def test_mujoco_bad_input_names_the_argument():
+    s = MujocoBatchSimulator(1)
+    with pytest.raises(ValueError, match="q_target"):
+        s.step(None, 20, np.full(21, np.nan))
+    with pytest.raises(ValueError, match=r"floor\.model"):
+        MujocoBatchSimulator(1, config={"floor": {"model": "paper"}})
+    with pytest.raises(ValueError, match="stiffness"):
+        direct_solref(-1.0, 1.0, 1.0)
+    with pytest.raises(EnvConfigError, match="backend"):
+        gym.make("Rh1Walk-v1", backend="bullet")
+
+
+def test_rh1walk_v1_on_mujoco_is_deterministic():
+    """gym.make("Rh1Walk-v1", backend="mujoco") walks; the same seed gives the same numbers bit for bit."""
+    runs = []
+    for _ in range(2):
+        env = gym.make("Rh1Walk-v1", backend="mujoco")
+        obs, _ = env.reset(seed=5)
+        trace = [obs]
+        for _ in range(25):
+            obs, _, term, _, _ = env.step(np.zeros(21, np.float32))
+            trace.append(obs)
+            assert not term
+        runs.append(np.array(trace))
+        env.close()
+    assert np.all(np.isfinite(runs[0]))
+    assert np.array_equal(runs[0], runs[1])
