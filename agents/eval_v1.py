@@ -19,7 +19,11 @@ Conditions (``--conditions``):
 
 ``--push-levels J1 J2 …``: instead, the ``pushes`` condition at each impulse J (pushes of exactly J N·s).
 
-Per controller and condition (episodes averaged): falls; velocity error |v̄ − v̄_cmd| and yaw-rate error
+``--backend ours mujoco``: every controller and condition on each simulator (``rh1_env.physics``: our
+``dynamics.BatchSimulator`` and the MuJoCo backend), the same seeds, one table with a simulator column
+(the sim-to-sim table of ``docs/sim2sim.md``).
+
+Per controller, condition and simulator (episodes averaged): falls; velocity error |v̄ − v̄_cmd| and yaw-rate error
 over a 1.7 s window (two steps) on the walking time (windows with a non-zero command throughout, until a
 fall); the measured ZMP inside the reference's support polygon (stance sole) in single support; ZMP and
 COG tracking RMS against the reference (horizontal, while on the floor); energy per metre Σ|τ θ̇| Δt / path
@@ -30,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import itertools
 import json
 import time
 from dataclasses import asdict, dataclass
@@ -59,10 +64,12 @@ class Row:
     zmp_rms: float  # m
     com_rms: float  # m
     energy_per_m: float  # J/m
+    simulator: str = "ours"  # the physics backend (rh1_env.physics)
 
-    def markdown(self) -> str:
+    def markdown(self, simulator: bool = False) -> str:
+        sim = f" {self.simulator} |" if simulator else ""
         return (
-            f"| {self.controller} | {self.condition} | {self.seeds} | {self.falls} / {self.episodes} "
+            f"| {self.controller} | {self.condition} |{sim} {self.seeds} | {self.falls} / {self.episodes} "
             f"({100 * self.falls / self.episodes:.1f} %) | {self.velocity_error:.4f} | {self.yaw_rate_error:.4f} | "
             f"{100 * self.zmp_in_support:.1f} % | {1000 * self.zmp_rms:.1f} | {1000 * self.com_rms:.1f} | "
             f"{self.energy_per_m:.0f} |"
@@ -74,6 +81,7 @@ HEADER = (
     "ZMP in support polygon | ZMP RMS (mm) | COG RMS (mm) | energy (J/m) |\n"
     "|---|---|---|---|---|---|---|---|---|---|"
 )
+HEADER_SIM = HEADER.replace("| condition |", "| condition | simulator |", 1).replace("|---|", "|---|---|", 1)
 
 
 def play(
@@ -83,15 +91,19 @@ def play(
     window: float = 1.7,
     floor: dict | None = None,
     command=None,
+    backend: str = "ours",
     **env_kwargs,
 ) -> dict:
     """One batch: robot i plays the episode of seed ``seeds[i]`` (``command``: (vx, vy, ωz) held for the
     whole episode instead of drawn ones); returns per-episode arrays: ``fell``, the velocity and yaw-rate
-    errors (NaN: no walking time), ``walking_s`` and the sums behind the other metrics."""
+    errors (NaN: no walking time), ``walking_s`` and the sums behind the other metrics. ``backend``: the
+    simulator (``rh1_env.physics``)."""
     from agents.policies import make_policy, policy_env_kwargs
 
     n = len(seeds)
-    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, parallel=n > 1, **policy_env_kwargs(spec), **env_kwargs)
+    env = Rh1WalkV1VectorEnv(
+        n, max_episode_steps=None, parallel=n > 1, backend=backend, **policy_env_kwargs(spec), **env_kwargs
+    )
     env.core.footsteps_in_info = False
     if floor:
         env.core.sim.set_floor(**floor)
@@ -190,27 +202,28 @@ def evaluate(
     batch: int = 50,
     seconds: float = 20.0,
     progress: bool = True,
+    backends: tuple[str, ...] = ("ours",),
 ) -> list[Row]:
-    """Every controller on every condition (module doc); returns one :class:`Row` each."""
+    """Every controller on every condition and simulator (module doc); returns one :class:`Row` each."""
     from tqdm import tqdm
 
     pushes = PUSHES if pushes is None else pushes
     floor = FLOOR if floor is None else floor
     seeds = list(range(seed, seed + episodes))
     chunks = [seeds[i : i + batch] for i in range(0, episodes, batch)]
-    bar = tqdm(total=len(conditions) * len(controllers) * episodes, desc="evaluating", unit="episode",
+    bar = tqdm(total=len(conditions) * len(controllers) * len(backends) * episodes, desc="evaluating", unit="episode",
                disable=not progress)
     rows = []
     for cond in conditions:
         kw: dict = dict(pushes) if cond.startswith("pushes") else {}
-        for name, spec in controllers.items():
+        for (name, spec), backend in itertools.product(controllers.items(), backends):
             parts = []
             for chunk in chunks:
                 fl = None
                 if cond == "floor":  # drawn from the chunk's first seed alone: the same floor for every controller
                     g = np.random.default_rng([chunk[0], 7])
                     fl = {k: float(g.uniform(lo, hi)) for k, (lo, hi) in floor.items()}
-                parts.append(play(spec, chunk, seconds, floor=fl, **kw))
+                parts.append(play(spec, chunk, seconds, floor=fl, backend=backend, **kw))
                 bar.update(len(chunk))
             r = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
             rows.append(
@@ -226,6 +239,7 @@ def evaluate(
                     zmp_rms=float(np.sqrt(r["ez"].sum() / max(r["ne"].sum(), 1))),
                     com_rms=float(np.sqrt(r["ec"].sum() / max(r["ne"].sum(), 1))),
                     energy_per_m=float(r["energy"].sum() / max(r["path"].sum(), 1e-9)),
+                    simulator=backend,
                 )
             )
     bar.close()
@@ -251,6 +265,9 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
         ap.add_argument(f"--floor-{k}", type=float, nargs=2, default=(lo, hi), metavar=("LO", "HI"))
     ap.add_argument("--seconds", type=float, default=20.0, help="episode length (default 20 s)")
     ap.add_argument("--batch", type=int, default=50, help="episodes played at once (default 50)")
+    ap.add_argument("--backend", nargs="+", choices=("ours", "mujoco"), default=["ours"],
+                    help="simulators, each plays every controller on the same seeds (default ours; "
+                    "mujoco needs pip install .[mujoco])")
     ap.add_argument("--out", type=Path, default=Path("runs/eval_v1"), help="results folder (default runs/eval_v1)")
 
 
@@ -258,6 +275,7 @@ def run_from_args(args: argparse.Namespace) -> int:
     if args.episodes < 1 or args.batch < 1:
         raise SystemExit("--episodes and --batch must be ≥ 1")
     controllers = {label(s): s for s in args.policy}
+    backends = tuple(dict.fromkeys(args.backend))
     floor = {k: tuple(getattr(args, f"floor_{k}")) for k in FLOOR}
     t0 = time.perf_counter()
     rows: list[Row] = []
@@ -265,16 +283,17 @@ def run_from_args(args: argparse.Namespace) -> int:
         for J in args.push_levels:
             pushes = {"push_impulse": (J, J), "push_interval": tuple(args.push_interval)}
             for r in evaluate(controllers, args.episodes, args.seed, ("pushes",), pushes, floor, args.batch,
-                              args.seconds):
+                              args.seconds, backends=backends):
                 r.condition = f"pushes {J:g} N·s"
                 rows.append(r)
     else:
         pushes = {"push_impulse": tuple(args.push_impulse), "push_interval": tuple(args.push_interval)}
         rows = evaluate(controllers, args.episodes, args.seed, tuple(args.conditions), pushes, floor, args.batch,
-                        args.seconds)
-    print(HEADER)
+                        args.seconds, backends=backends)
+    with_sim = backends != ("ours",)
+    print(HEADER_SIM if with_sim else HEADER)
     for r in rows:
-        print(r.markdown())
+        print(r.markdown(with_sim))
     print(f"{args.seconds:g} s episodes with drawn commands; {time.perf_counter() - t0:.0f} s")
     args.out.mkdir(parents=True, exist_ok=True)
     with open(args.out / "results.json", "w") as fh:

@@ -142,3 +142,29 @@ def test_rh1walk_v1_on_mujoco_is_deterministic():
         env.close()
     assert np.all(np.isfinite(runs[0]))
     assert np.array_equal(runs[0], runs[1])
+
+
+def test_eval_plays_both_simulators_in_one_table(tmp_path, capsys):
+    """``rh1 eval --backend ours mujoco``: each controller on both simulators, the same seeds, one table."""
+    from agents.cli import main as rh1
+
+    rh1(
+        [
+            "eval",
+            "--policy",
+            "zero",
+            "--episodes",
+            "1",
+            "--seconds",
+            "1",
+            "--backend",
+            "ours",
+            "mujoco",
+            "--out",
+            str(tmp_path),
+        ]
+    )
+    out = capsys.readouterr().out
+    assert "| controller | condition | simulator |" in out
+    assert "| zero | commands | ours | 9000–9000 |" in out
+    assert "| zero | commands | mujoco | 9000–9000 |" in out
