@@ -7,6 +7,7 @@
     rh1 view --policy runs/ppo/best_model.zip --episodes 3 --seed 7
     rh1 train --trainer rsl_rl --config configs/rsl_rl/residual.yaml   # rsl_rl PPO on Rh1Walk-v1
     rh1 train --config configs/ppo/residual.yaml   # SB3 PPO baseline on Rh1Walk-v0 into runs/residual/
+    rh1 train --engine rllib --config configs/rllib/ppo.yaml --num-env-runners 2   # Ray RLlib PPO on Rh1Walk-v1
     rh1 eval --policy scripted zero runs/rsl_residual/final_model.pt --episodes 200   # Rh1Walk-v1
     rh1 eval --env v0 --ppo agents/pretrained/residual_ppo.zip --episodes 20
 
@@ -214,7 +215,8 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument(
         "--policy",
         default="scripted",
-        help="zero (reference + PD), scripted (the ZMP stabiliser), random, an rsl_rl .pt or an SB3 .zip checkpoint",
+        help="zero (reference + PD), scripted (the ZMP stabiliser), random, an rsl_rl .pt or an SB3 .zip checkpoint, "
+        "an RLlib checkpoint folder",
     )
     v.add_argument("--env", choices=("v1", "v0"), default="v1",
                    help="Rh1Walk-v1 (velocity commands, default) or Rh1Walk-v0 (one precomputed gait)")
@@ -231,15 +233,20 @@ def build_parser() -> argparse.ArgumentParser:
         "(configs/ppo/*.yaml, Rh1Walk-v0); the trainer follows the config's folder unless given. TensorBoard logs, "
         "checkpoints, --resume and a progress bar for both.",
     )
-    t.add_argument("--trainer", choices=("rsl_rl", "sb3"), default=None, help="default: from the config's folder")
+    t.add_argument("--trainer", "--engine", dest="trainer", choices=("rsl_rl", "sb3", "rllib"), default=None,
+                   help="default: from the config's folder (configs/rsl_rl, configs/ppo: sb3, configs/rllib)")
     t.add_argument("--config", type=Path, default=None,
                    help="YAML (default configs/ppo/residual.yaml for sb3, configs/rsl_rl/scratch.yaml for rsl_rl)")
     t.add_argument("--name", default=None, help="run name: runs/<name>/ (default: the config's name)")
     t.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of runs (default runs)")
     t.add_argument("--timesteps", type=int, default=None, help="sb3: override total_timesteps")
-    t.add_argument("--iterations", type=int, default=None, help="rsl_rl: override max_iterations")
+    t.add_argument("--iterations", type=int, default=None, help="rsl_rl, rllib: override max_iterations")
     t.add_argument("--seed", type=int, default=None, help="override seed")
-    t.add_argument("--resume", type=Path, default=None, help="continue from a checkpoint (.zip sb3, .pt rsl_rl)")
+    t.add_argument("--resume", type=Path, default=None,
+                   help="continue from a checkpoint (.zip sb3, .pt rsl_rl, a checkpoint folder rllib)")
+    t.add_argument("--num-env-runners", type=int, default=None, help="rllib: override num_env_runners (Ray actors)")
+    t.add_argument("--address", default=None,
+                   help="rllib: the Ray cluster to join (auto: the one `ray start` made); default: start a local one")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
     t.set_defaults(run=_train)
     e = sub.add_parser(
@@ -255,8 +262,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _train(args: argparse.Namespace) -> int:
-    trainer = args.trainer or ("rsl_rl" if args.config is not None and args.config.parent.name == "rsl_rl" else "sb3")
-    if trainer == "rsl_rl":
+    folder = args.config.parent.name if args.config is not None else None
+    trainer = args.trainer or {"rsl_rl": "rsl_rl", "rllib": "rllib"}.get(folder, "sb3")
+    if trainer != "rllib" and (args.num_env_runners is not None or args.address is not None):
+        raise SystemExit("--num-env-runners and --address are for --engine rllib")
+    if trainer == "rllib":
+        from agents import train_rllib as mod
+
+        if args.timesteps is not None:
+            raise SystemExit("--timesteps is for sb3; rllib runs --iterations")
+    elif trainer == "rsl_rl":
         from agents import train_rsl as mod
 
         if args.timesteps is not None:

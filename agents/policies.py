@@ -1,6 +1,6 @@
 """Controllers as policies (batched or single obs → action) for ``rh1 eval`` and ``rh1 view``: the zero
-action, the scripted ZMP stabiliser (with other gains too), SB3 checkpoints (``.zip``) and rsl_rl ones
-(``.pt``). The trainers and the CLI import from here; nothing here imports the CLI."""
+action, the scripted ZMP stabiliser (with other gains too), SB3 checkpoints (``.zip``), rsl_rl ones
+(``.pt``) and RLlib checkpoint folders. The trainers and the CLI import from here; nothing here imports the CLI."""
 
 from __future__ import annotations
 
@@ -102,7 +102,8 @@ class SB3Policy:
 
 def make_policy(name: str, env, seed: int = 0):
     """``zero``, ``scripted``, ``random``, the path of an SB3 checkpoint (``.zip``) or of an rsl_rl one
-    (``.pt``, with its run's ``config.yaml`` beside it) → a callable obs → action.
+    (``.pt``, with its run's ``config.yaml`` beside it) or an RLlib checkpoint folder (``runs/<name>/checkpoint``,
+    the run's ``config.yaml`` above it) → a callable obs → action.
     ``scripted:k_com=0.4,k_zmp=0.4,leak=8`` is the scripted controller with other stabiliser gains
     (:class:`agents.scripted.ScriptedGains` fields; the rest keep ScriptedPolicy's defaults)."""
     from agents.scripted import ScriptedPolicy
@@ -117,6 +118,12 @@ def make_policy(name: str, env, seed: int = 0):
         rng = np.random.default_rng(seed)
         return lambda obs: rng.uniform(-1.0, 1.0, env.action_space.shape)
     path = Path(name)
+    if path.is_dir():
+        from agents.train_rllib import is_checkpoint
+
+        if not is_checkpoint(path):
+            raise SystemExit(f"--policy: {name!r} is a folder but not an RLlib checkpoint (no learner_group/ in it)")
+        return RllibPolicy(path, env)
     if not path.exists():
         raise SystemExit(
             f"--policy: {name!r} is neither zero, scripted, scripted:GAINS, random nor an existing checkpoint file"
@@ -132,6 +139,12 @@ POLICY_ENV = ("action_mode", "residual_scale", "feedforward", "kp_leg", "kd_leg"
 def policy_env_kwargs(spec: str) -> dict:
     """The env settings a controller acts in (``POLICY_ENV`` fields): an rsl_rl checkpoint's (``.pt``) from its
     run's ``config.yaml``, else none (the defaults)."""
+    if Path(spec).is_dir():
+        from agents.train_rllib import is_checkpoint, load_config, run_config_path
+
+        if is_checkpoint(spec):
+            cfg = load_config(run_config_path(spec))
+            return {k: (tuple(v) if isinstance(v, list) else v) for k, v in cfg["env"].items() if k in POLICY_ENV}
     if str(spec).endswith(".pt"):
         from agents.train_rsl import load_config, run_config_path
 
@@ -166,6 +179,31 @@ class RslRlPolicy:
         return self.actor(obs)
 
 
+class RllibPolicy:
+    """An RLlib checkpoint folder (``runs/<name>/checkpoint`` of ``rh1 train --engine rllib``) as obs → action,
+    deterministic; as :class:`RslRlPolicy`, its run's env settings must be those of the env it plays in."""
+
+    def __init__(self, path: Path, env=None) -> None:
+        from agents.train_rllib import RllibPolicy as _Actor
+
+        self.actor = _Actor(path)
+        if env is not None:
+            cfg = env.unwrapped.config if hasattr(env, "unwrapped") else env.config
+            for key, val in self.actor.env_kwargs.items():
+                if key in ("reference_init", "push_impulse", "push_interval"):  # episode conditions, not the policy's
+                    continue
+                have = getattr(cfg, key, None)
+                if have is not None and not _same(have, val):
+                    raise ValueError(
+                        f"{path}: the policy was trained with {key} = {val!r}, the env has {have!r}; "
+                        f"make the env with the run's env settings (policy_env_kwargs)"
+                    )
+        self.env_kwargs = self.actor.env_kwargs
+
+    def __call__(self, obs):
+        return self.actor(obs)
+
+
 def _same(a, b) -> bool:
     try:
         return bool(np.allclose(np.asarray(a, dtype=float), np.asarray(b, dtype=float)))
@@ -173,4 +211,12 @@ def _same(a, b) -> bool:
         return a == b
 
 
-__all__ = ["POLICY_ENV", "RslRlPolicy", "SB3Policy", "make_policy", "policy_env_kwargs", "scripted_gains"]
+__all__ = [
+    "POLICY_ENV",
+    "RllibPolicy",
+    "RslRlPolicy",
+    "SB3Policy",
+    "make_policy",
+    "policy_env_kwargs",
+    "scripted_gains",
+]
