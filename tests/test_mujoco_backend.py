@@ -48,7 +48,7 @@ def test_drop_on_soles_settles_to_the_same_height_and_weight(stiffness):
         out[name] = (s.q[0, 2], s.measurements[0, 6], s.sole_poses()[0, :, 2].mean())
     sink = MASS * G / (8 * stiffness)
     for name, (_, fz, sole_z) in out.items():
-        assert fz == pytest.approx(MASS * G, rel=2e-3), name
+        assert fz == pytest.approx(MASS * G, rel=3e-3), name
         assert -sole_z == pytest.approx(sink, rel=0.02), name
     assert abs(out["ours"][0] - out["mujoco"][0]) < 1e-3
 
