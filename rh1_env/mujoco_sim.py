@@ -46,14 +46,17 @@ taken at the state after each step (``mj_forward``), as ours.
 **Divergence.** After each control step q and v must be finite with |v| ≤ ``simulation.max_speed`` and
 MuJoCo must not have flagged a bad acceleration (it would reset the data silently): otherwise the robot
 gets its last good state back and ``step`` returns True for it. **Determinism:** same inputs, same numbers
-bit for bit (one ``MjData`` per robot, single-threaded MuJoCo); a robot's numbers do not depend on the
-others in the batch.
+bit for bit (one ``MjData`` per robot, each stepped by one thread; with ``parallel`` the robots are split
+in contiguous groups over ``os.cpu_count()`` threads, as ``mj_step`` releases the GIL); a robot's numbers do
+not depend on the others in the batch, nor on ``parallel`` (tested).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -123,7 +126,7 @@ class MujocoBatchSimulator:
         self.config = cfg
         self.dt = float(cfg.dt if dt is None else dt)
         self.integrator = "implicitfast"
-        self.parallel = parallel  # MuJoCo steps the robots one after another (accepted for the API)
+        self.parallel = parallel
         self.contacts = contact_points_from_config(m, cfg.contacts)
         n, nq, nv, nj = int(num_robots), m.nq, m.nv, m.njoints
         self.num_robots = n
@@ -146,6 +149,8 @@ class MujocoBatchSimulator:
         self._apply_floor()
         self._data = [mujoco.MjData(self.mjmodel) for _ in range(n)]
         self._non_foot = np.zeros(n, dtype=bool)
+        self._workers = min(os.cpu_count() or 1, n) if parallel else 1
+        self._pool = ThreadPoolExecutor(self._workers) if self._workers > 1 else None
         self.reset()
 
     # -- model ------------------------------------------------------------------------------------
@@ -389,7 +394,6 @@ class MujocoBatchSimulator:
         """Advance every robot by n_substeps × dt (the arguments of :meth:`dynamics.BatchSimulator.step`:
         chunk c of a (K, N, njoints) sequence drives substeps [c·n/K, (c+1)·n/K)). Returns the divergence
         flags (those robots keep their last good state)."""
-        mujoco, mm = self._mj, self.mjmodel
         n = int(n_substeps)
         if n < 1:
             raise ValueError(f"n_substeps must be ≥ 1, got {n_substeps}")
@@ -404,43 +408,57 @@ class MujocoBatchSimulator:
         self._target = tgt_seq[-1].copy()
         bounds = [c * n // K for c in range(K + 1)]
         diverged = np.zeros(self.num_robots, dtype=bool)
-        bad = mujoco.mjtWarning.mjWARN_BADQACC
-        for r in range(self.num_robots):
-            d = self._data[r]
-            saved = (d.qpos.copy(), d.qvel.copy(), d.qacc_warmstart.copy(), d.time)
-            warn0 = d.warning[bad].number
-            for c in range(K):
-                tc = tau_seq[c if tau_seq.shape[0] > 1 else 0, r]
-                qc = tgt_seq[c if tgt_seq.shape[0] > 1 else 0, r]
-                d.ctrl[:] = (self._kp * qc + tc) / self._gain
-                left = bounds[c + 1] - bounds[c]
-                while left > 0:
-                    if self.push_time[r] > 0.0:
-                        n_push = _substeps_while_positive(self.push_time[r], self.dt)
-                        k = min(left, n_push)
-                        d.xfrc_applied[self._body_mj] = self.push_wrench[r]
-                        mujoco.mj_step(mm, d, k)
-                        self.push_time[r] = _decrement(self.push_time[r], self.dt, k)
-                        if self.push_time[r] <= 0.0:
-                            d.xfrc_applied[:] = 0.0
-                    else:
-                        k = left
-                        mujoco.mj_step(mm, d, k)
-                    left -= k
-            self.time[r] += n * self.dt
-            ok = (
-                d.warning[bad].number == warn0
-                and np.all(np.isfinite(d.qpos))
-                and np.all(np.isfinite(d.qvel))
-                and np.max(np.abs(d.qvel)) <= self.config.max_speed
-            )
-            if not ok:
-                d.qpos[:], d.qvel[:], d.qacc_warmstart[:], d.time = saved
-                diverged[r] = True
-                self.status[r] = 6  # dynamics.simulator.SIM_DIVERGED
-            mujoco.mj_forward(mm, d)
-            self._report(r)
+        if self._pool is None:
+            for r in range(self.num_robots):
+                diverged[r] = self._advance(r, tau_seq, tgt_seq, bounds, n)
+        else:  # robots in contiguous groups, one thread each (mj_step releases the GIL)
+            groups = np.array_split(np.arange(self.num_robots), self._workers)
+            for g, flags in zip(
+                groups,
+                self._pool.map(lambda g: [self._advance(int(r), tau_seq, tgt_seq, bounds, n) for r in g], groups),
+                strict=True,
+            ):
+                diverged[g] = flags
         return diverged
+
+    def _advance(self, r: int, tau_seq: Array, tgt_seq: Array, bounds: list[int], n: int) -> bool:
+        """Robot r through the substeps of one :meth:`step`; True if it diverged (its state is restored)."""
+        mujoco, mm = self._mj, self.mjmodel
+        K = len(bounds) - 1
+        bad = mujoco.mjtWarning.mjWARN_BADQACC
+        d = self._data[r]
+        saved = (d.qpos.copy(), d.qvel.copy(), d.qacc_warmstart.copy(), d.time)
+        warn0 = d.warning[bad].number
+        for c in range(K):
+            tc = tau_seq[c if tau_seq.shape[0] > 1 else 0, r]
+            qc = tgt_seq[c if tgt_seq.shape[0] > 1 else 0, r]
+            d.ctrl[:] = (self._kp * qc + tc) / self._gain
+            left = bounds[c + 1] - bounds[c]
+            while left > 0:
+                if self.push_time[r] > 0.0:
+                    k = min(left, _substeps_while_positive(self.push_time[r], self.dt))
+                    d.xfrc_applied[self._body_mj] = self.push_wrench[r]
+                    mujoco.mj_step(mm, d, k)
+                    self.push_time[r] = _decrement(self.push_time[r], self.dt, k)
+                    if self.push_time[r] <= 0.0:
+                        d.xfrc_applied[:] = 0.0
+                else:
+                    k = left
+                    mujoco.mj_step(mm, d, k)
+                left -= k
+        self.time[r] += n * self.dt
+        ok = (
+            d.warning[bad].number == warn0
+            and np.all(np.isfinite(d.qpos))
+            and np.all(np.isfinite(d.qvel))
+            and np.max(np.abs(d.qvel)) <= self.config.max_speed
+        )
+        if not ok:
+            d.qpos[:], d.qvel[:], d.qacc_warmstart[:], d.time = saved
+            self.status[r] = 6  # dynamics.simulator.SIM_DIVERGED
+        mujoco.mj_forward(mm, d)
+        self._report(r)
+        return not ok
 
     # -- measurements ---------------------------------------------------------------------------------------
     def _report(self, r: int) -> None:

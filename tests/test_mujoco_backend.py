@@ -168,3 +168,19 @@ def test_eval_plays_both_simulators_in_one_table(tmp_path, capsys):
     assert "| controller | condition | simulator |" in out
     assert "| zero | commands | ours | 9000–9000 |" in out
     assert "| zero | commands | mujoco | 9000–9000 |" in out
+
+
+def test_mujoco_threads_do_not_change_the_numbers():
+    """Robots stepped in threads (parallel) give the serial numbers bit for bit."""
+    out = []
+    for parallel in (False, True):
+        s = MujocoBatchSimulator(3, parallel=parallel)
+        s.set_pd_gains(2000.0, 40.0)
+        q = s.standing_configuration()
+        s.push("pelvis", [30.0, 0.0, 0.0], duration=0.05, robots=[1])
+        for _ in range(5):
+            s.step(np.zeros((4, 3, 21)), 20, np.broadcast_to(q[7:], (4, 3, 21)))
+        out.append(s.states.copy())
+    assert np.array_equal(out[0], out[1])
+    assert not np.array_equal(out[0][0], out[0][1])  # the push moved robot 1 only
+    assert np.array_equal(out[0][0], out[0][2])
