@@ -1,0 +1,220 @@
+"""RLlib PPO (new API stack) against the single-process trainer (rsl_rl), env steps per second with learning,
+on the same update settings, in one run; and where RLlib's time goes per env step.
+
+    python benchmarks/bench_rllib.py [--envs 64] [--rollout 32] [--epochs 5] [--minibatches 4] [--iters 10]
+
+Settings (defaults = ``configs/rllib/ppo.yaml`` = ``configs/rsl_rl/scratch.yaml``): ``--envs`` robots and
+``--rollout`` steps per robot per update (2048 samples per update), ``--epochs`` passes in ``--minibatches``
+minibatches, an MLP of ``--hidden`` units (actor and critic each), torch with ``--threads`` threads for the
+learner. Rows:
+
+- *env alone*: the native batched Rh1Walk-v1 with random actions, ``--threads`` numba threads and with one;
+- *rsl_rl PPO*: ``benchmarks/bench_train.py``'s row (``RslRlVecEnv``, the single-process trainer);
+- *RLlib PPO*: ``agents.train_rllib`` as ``rh1 train --engine rllib`` runs it, on a local Ray cluster, with
+  0 env runners (the driver samples), 1 env runner, 2 env runners sharing the same batch (each
+  ``--envs``/2 robots) and 2 env runners of ``--envs`` robots each (twice the batch);
+- the defaults switched off one at a time: 1 env runner with ``--envs``/4 robots (a 4× longer rollout, the
+  same batch), and 1 env runner whose env keeps its info dict (no ``LeanInfo``);
+- *RLlib sampler alone* (``SingleAgentEnvRunner.sample`` in this process, no update) and *RLlib learner
+  alone* (PPO on an instant env of the same spaces, 0 env runners): the two halves of RLlib's step.
+
+Every PPO rate counts the iterations after the first (warm-up). The last column divides by rsl_rl's rate from
+this run. The closing line splits one env step (µs): physics and reference (env alone), what RLlib's sampler
+adds (sampler alone − env alone) and RLlib's update with its bookkeeping (learner alone), and the 1-thread
+env's cost per robot-step per core: the numbers ``docs/scaling.md`` projects from.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.bench_train import ENV, env_alone, rsl_rate
+
+
+def _full_info_env(env_config: dict):
+    """The env creator of ``agents.train_rllib`` without ``LeanInfo`` (the env's 20 info keys go to RLlib)."""
+    from agents.train_rllib import make_vector_env
+
+    return make_vector_env(env_config).env
+
+
+def _instant_env(env_config: dict):
+    """An env of Rh1Walk-v1's spaces that costs nothing (constant observations, reward 1, never done): RLlib's
+    PPO on it is its learner and sampler bookkeeping alone."""
+    from gymnasium import spaces
+    from gymnasium.vector import AutoresetMode, VectorEnv
+    from gymnasium.vector.utils import batch_space
+
+    n = int(env_config["num_envs"])
+
+    class Instant(VectorEnv):
+        def __init__(self) -> None:
+            self.num_envs = n
+            self.metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+            self.single_observation_space = spaces.Box(-np.inf, np.inf, (105,), np.float32)
+            self.single_action_space = spaces.Box(-1.0, 1.0, (21,), np.float32)
+            self.observation_space = batch_space(self.single_observation_space, n)
+            self.action_space = batch_space(self.single_action_space, n)
+            self.obs = np.zeros((n, 105), np.float32)
+            self.rew, self.done = np.ones(n), np.zeros(n, bool)
+
+        def reset(self, *, seed=None, options=None):
+            return self.obs, {}
+
+        def step(self, actions):
+            return self.obs, self.rew, self.done, self.done, {}
+
+    return Instant()
+
+
+def rllib_config(args, runners: int, envs: int, rollout: int, cpus: int, env: str | None = None):
+    from agents.train_rllib import build_config, load_config
+
+    cfg = load_config(
+        {
+            "seed": 0,
+            "num_env_runners": runners,
+            "envs_per_runner": envs,
+            "rollout_fragment_length": rollout,
+            "cpus_per_env_runner": cpus,
+            "torch_threads": args.threads,
+            "env": dict(ENV),
+            "ppo": {"num_epochs": args.epochs, "num_minibatches": args.minibatches, "entropy_coeff": 0.0},
+            "model": {"fcnet_hiddens": list(args.hidden), "fcnet_activation": "elu"},
+        }
+    )
+    conf = build_config(cfg)
+    if env is not None:
+        from ray.tune.registry import register_env
+
+        register_env(env, {"rh1_full_info": _full_info_env, "rh1_instant": _instant_env}[env])
+        conf.environment(env=env)
+    return conf
+
+
+def rllib_rate(args, runners: int, envs: int, rollout: int, cpus: int, env: str | None = None) -> float:
+    """Env steps/s of RLlib PPO with learning (iterations after the first)."""
+    from agents.train_rllib import metrics
+
+    algo = rllib_config(args, runners, envs, rollout, cpus, env).build_algo()
+    try:
+        steps0 = metrics(algo.train())["env_steps"]  # warm-up
+        t0 = time.perf_counter()
+        for _ in range(args.iters):
+            r = algo.train()
+        wall = time.perf_counter() - t0
+        return (metrics(r)["env_steps"] - steps0) / wall
+    finally:
+        algo.stop()
+
+
+def rllib_sampling_rate(args, envs: int, rollout: int) -> float:
+    """Env steps/s of RLlib's sampler alone (``SingleAgentEnvRunner.sample`` in this process, no update)."""
+    algo = rllib_config(args, 0, envs, rollout, args.threads).build_algo()
+    try:
+        er = algo.env_runner
+        er.sample()
+        t0 = time.perf_counter()
+        steps = 0
+        for _ in range(args.iters):
+            steps += sum(len(e) for e in er.sample())
+        return steps / (time.perf_counter() - t0)
+    finally:
+        algo.stop()
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("--envs", type=int, default=64)
+    ap.add_argument("--rollout", type=int, default=32)
+    ap.add_argument("--epochs", type=int, default=5)
+    ap.add_argument("--minibatches", type=int, default=4)
+    ap.add_argument("--hidden", type=int, nargs="+", default=[256, 128])
+    ap.add_argument("--threads", type=int, default=2, help="torch threads (learner), numba threads (env)")
+    ap.add_argument("--iters", type=int, default=10, help="PPO updates timed per row")
+    ap.add_argument("--skip-ablations", action="store_true", help="only the main rows")
+    args = ap.parse_args(argv)
+    import numba
+    import ray
+    import torch
+
+    from agents.train_rllib import init_ray
+
+    torch.set_num_threads(args.threads)
+    torch.manual_seed(0)
+    n, T = args.envs, args.rollout
+    print(
+        f"{n} robots × {T} steps = {n * T} samples per update, {args.epochs} epochs × {args.minibatches} "
+        f"minibatches, MLP {args.hidden}, torch {torch.__version__} ({args.threads} threads), ray {ray.__version__}, "
+        f"{os.cpu_count()} cores"
+    )
+    numba.set_num_threads(args.threads)
+    env_rate = env_alone(n, 300)
+    numba.set_num_threads(1)
+    env_1 = env_alone(n, 300)
+    numba.set_num_threads(args.threads)
+    from rh1_env.rsl_rl_env import RslRlVecEnv
+
+    rsl = rsl_rate(RslRlVecEnv(n, seed=0, **ENV), args, args.iters)
+    rows = [
+        (f"env alone (native Rh1Walk-v1, {n} robots, {args.threads} threads)", env_rate),
+        (f"env alone ({n} robots, 1 thread)", env_1),
+        (f"rsl_rl PPO on Rh1Walk-v1 ({n} robots, one process)", rsl),
+    ]
+    init_ray(None, num_cpus=max(os.cpu_count() or 1, 2 * args.threads + 1))
+    runs = [
+        (f"RLlib PPO, 0 env runners (the driver samples {n} robots)", 0, n, T, args.threads, None),
+        (f"RLlib PPO, 1 env runner × {n} robots", 1, n, T, args.threads, None),
+        (f"RLlib PPO, 2 env runners × {n // 2} robots (the same batch)", 2, n // 2, T, 1, None),
+        (f"RLlib PPO, 2 env runners × {n} robots (2× the batch)", 2, n, T, 1, None),
+    ]
+    if not args.skip_ablations:
+        runs += [
+            (
+                f"default off: 1 env runner × {n // 4} robots, {4 * T} steps (the same batch)",
+                1,
+                n // 4,
+                4 * T,
+                args.threads,
+                None,
+            ),
+            (
+                f"default off: 1 env runner × {n} robots, the env's info kept (no LeanInfo)",
+                1,
+                n,
+                T,
+                args.threads,
+                "rh1_full_info",
+            ),
+        ]
+    try:
+        for name, k, envs, rollout, cpus, env in runs:
+            rows.append((name, rllib_rate(args, k, envs, rollout, cpus, env)))
+        sampler = rllib_sampling_rate(args, n, T)
+        learner = rllib_rate(args, 0, n, T, args.threads, "rh1_instant")
+    finally:
+        ray.shutdown()
+    rows.insert(3, (f"RLlib sampler alone ({n} robots, in this process, no update)", sampler))
+    rows.insert(4, (f"RLlib learner alone (PPO on an instant env, {n} robots)", learner))
+    print("\n| what | env steps/s | / rsl_rl PPO |\n|---|---|---|")
+    for name, rate in rows:
+        print(f"| {name} | {rate:,.0f} | {rate / rsl:.2f} |")
+    phys, over, learn = 1e6 / env_rate, 1e6 / sampler - 1e6 / env_rate, 1e6 / learner
+    print(
+        f"\nper env step (µs, {args.threads} cores): physics and reference {phys:.0f}, RLlib's sampler on top "
+        f"{over:.0f}, RLlib's PPO update and bookkeeping {learn:.0f}; 1-thread env: {1e6 / env_1:.0f} µs per "
+        f"robot-step per core"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
