@@ -150,7 +150,7 @@ def _view(args: argparse.Namespace) -> int:
     import rh1_env  # noqa: F401  (registers Rh1Walk-v0 and v1)
     from rh1_env.recorder import RerunRecorderWrapper
 
-    env = gym.make(f"Rh1Walk-{args.env}", config=args.config, **policy_env_kwargs(args.policy))
+    env = gym.make(f"Rh1Walk-{args.env}", config=args.config, backend=args.backend, **policy_env_kwargs(args.policy))
     path = None if args.sink != "file" else Path(args.out) / "episode_{episode:03d}.rrd"
     env = RerunRecorderWrapper(env, path, sink=args.sink)
     policy = make_policy(args.policy, env, args.seed)
@@ -221,6 +221,8 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--env", choices=("v1", "v0"), default="v1",
                    help="Rh1Walk-v1 (velocity commands, default) or Rh1Walk-v0 (one precomputed gait)")
     v.add_argument("--episodes", type=int, default=1, help="number of episodes (default 1)")
+    v.add_argument("--backend", choices=("ours", "mujoco"), default="ours",
+                   help="the simulator: ours (default) or mujoco (pip install .[mujoco]; docs/sim2sim.md)")
     v.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
     v.add_argument("--config", type=Path, default=None, help="env YAML (default configs/env.yaml)")
     v.add_argument("--out", type=Path, default=Path("runs/view"), help="output folder (default runs/view)")

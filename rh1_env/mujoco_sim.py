@@ -149,6 +149,14 @@ class MujocoBatchSimulator:
         self._apply_floor()
         self._data = [mujoco.MjData(self.mjmodel) for _ in range(n)]
         self._non_foot = np.zeros(n, dtype=bool)
+        # for the recorder (rh1 view): every body's world pose (R row-major, p) and a per-point floor force
+        # (each MuJoCo contact given to the nearest of our contact points on its body)
+        self._world = np.zeros((n, m.nbodies, 12))
+        self.contact_force = np.zeros((n, self.contacts.count, 3))
+        ours_of_mj = np.full(self.mjmodel.nbody, -1, dtype=np.int64)
+        ours_of_mj[self._body_mj] = np.arange(m.nbodies)
+        self._ours_of_mj = ours_of_mj
+        self._points_of_body = [np.flatnonzero(self.contacts.body == b) for b in range(m.nbodies)]
         self._workers = min(os.cpu_count() or 1, n) if parallel else 1
         self._pool = ThreadPoolExecutor(self._workers) if self._workers > 1 else None
         self.reset()
@@ -466,6 +474,11 @@ class MujocoBatchSimulator:
         mujoco, mm, d = self._mj, self.mjmodel, self._data[r]
         self._from_mujoco(r)
         self.applied_torque[r] = d.actuator_force
+        world = self._world[r]
+        world[:, :9] = d.xmat[self._body_mj]
+        world[:, 9:] = d.xpos[self._body_mj]
+        cf = self.contact_force[r]
+        cf[:] = 0.0
         out = self.measurements[r]
         out[:] = 0.0
         out[MEAS_COM : MEAS_COM + 3] = d.subtree_com[self._root]
@@ -481,7 +494,14 @@ class MujocoBatchSimulator:
                 continue
             fz_sum += fw[2]
             zmp += fw[2] * con.pos
-            foot = self._foot_of_body[mm.geom_bodyid[con.geom2]]
+            body = mm.geom_bodyid[con.geom2]
+            pts = self._points_of_body[self._ours_of_mj[body]]
+            if len(pts):
+                W = world[self._ours_of_mj[body]]
+                P = self.contacts.local[pts] @ W[:9].reshape(3, 3).T + W[9:]
+                P[:, 2] -= self.contacts.radius[pts]
+                cf[pts[np.argmin(np.sum((P - con.pos) ** 2, axis=1))]] += fw
+            foot = self._foot_of_body[body]
             if foot >= 0:
                 out[MEAS_FEET + 3 * foot : MEAS_FEET + 3 * foot + 3] += fw
             else:
