@@ -27,7 +27,8 @@ one dict per robot. So
 
 The YAML (``configs/rllib/ppo.yaml`` documents every field): run fields (``RUN_KEYS``), ``env`` (Rh1Walk-v1
 keyword arguments, checked by the env's own ``EnvConfig``), ``ppo`` (``PPO_KEYS``: PPOConfig.training
-fields) and ``model`` (``MODEL_KEYS``: RLlib ``DefaultModelConfig`` fields). A wrong field raises
+fields) and ``model`` (``MODEL_KEYS``: RLlib ``DefaultModelConfig`` fields, and ``init_std``, the policy's
+initial action std: :func:`set_initial_std`). A wrong field raises
 ``ValueError`` naming it, before Ray starts.
 
 Everything goes to ``runs/<name>/`` (default ``rllib_<config name>``): ``config.yaml`` as used,
@@ -85,7 +86,7 @@ PPO_KEYS = {
     "kl_coeff": 0.2,
     "kl_target": 0.01,
 }
-MODEL_KEYS = {"fcnet_hiddens": [256, 128], "fcnet_activation": "elu", "vf_share_layers": False}
+MODEL_KEYS = {"fcnet_hiddens": [256, 128], "fcnet_activation": "elu", "vf_share_layers": False, "init_std": 0.3}
 CURVE_FIELDS = ("iteration", "wall_s", "env_steps", "mean_return", "mean_length", "fell", "episodes")
 CHECKPOINT = "checkpoint"
 ENV_NAME = "rh1_walk_v1_native"  # Ray's env registry (not Gymnasium's): make_vector_env
@@ -127,7 +128,9 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         merged = {**copy.deepcopy(defaults), **given}
         for key, default in defaults.items():
             v = merged[key]
-            if isinstance(default, bool):
+            if key == "init_std":
+                ok = not isinstance(v, bool) and isinstance(v, (int, float)) and np.isfinite(v) and v > 0
+            elif isinstance(default, bool):
                 ok = isinstance(v, bool)
             elif isinstance(default, (int, float)):
                 ok = not isinstance(v, bool) and isinstance(v, (int, float)) and np.isfinite(v) and v >= 0
@@ -213,17 +216,37 @@ def make_vector_env(env_config: dict) -> Any:
     return _lean_info_class()(env, seed_offset=worker * n - worker)
 
 
-def _fell_callback_class():
+def set_initial_std(module: Any, std: float) -> None:
+    """Start the policy's Gaussian at ``std`` everywhere: RLlib's default PPO head outputs (mean, log σ) and
+    starts near σ = 1, a full ±1 action of noise. The log-σ rows of its last layer get zero weights and
+    the bias log ``std``, as rsl_rl's ``init_std`` (they stay trainable)."""
+    import torch
+
+    last = [m for m in module.pi.modules() if isinstance(m, torch.nn.Linear)][-1]
+    half = last.out_features // 2
+    with torch.no_grad():
+        last.weight[half:].zero_()
+        last.bias[half:].fill_(float(np.log(std)))
+
+
+def _callback_class(init_std: float):
     from ray.rllib.callbacks.callbacks import RLlibCallback
 
-    class FellCallback(RLlibCallback):
-        """Logs per ended episode whether it ended early (a fall or a diverging simulation)."""
+    class Rh1Callback(RLlibCallback):
+        """The initial action std on every learner and env runner (:func:`set_initial_std`), and per ended
+        episode whether it ended early (a fall or a diverging simulation)."""
+
+        def on_algorithm_init(self, *, algorithm, metrics_logger=None, **kwargs) -> None:
+            algorithm.learner_group.foreach_learner(lambda lr: set_initial_std(lr.module["default_policy"], init_std))
+            algorithm.env_runner_group.foreach_env_runner(
+                lambda er: set_initial_std(er.module, init_std), local_env_runner=True
+            )
 
         def on_episode_end(self, *, episode, metrics_logger=None, **kwargs) -> None:
             if metrics_logger is not None:
                 metrics_logger.log_value("fell", float(episode.is_terminated), reduce="mean", window=1000)
 
-    return FellCallback
+    return Rh1Callback
 
 
 def build_config(cfg: dict, num_env_runners: int | None = None):
@@ -256,8 +279,8 @@ def build_config(cfg: dict, num_env_runners: int | None = None):
         )
         .learners(num_learners=int(cfg["num_learners"]))
         .training(train_batch_size_per_learner=batch_size(cfg), minibatch_size=batch_size(cfg) // nmb, **ppo)
-        .rl_module(model_config=DefaultModelConfig(**cfg["model"]))
-        .callbacks(_fell_callback_class())
+        .rl_module(model_config=DefaultModelConfig(**{k: v for k, v in cfg["model"].items() if k != "init_std"}))
+        .callbacks(_callback_class(float(cfg["model"]["init_std"])))
         .reporting(metrics_num_episodes_for_smoothing=100)
         .debugging(seed=int(cfg["seed"]), log_level="ERROR")
     )

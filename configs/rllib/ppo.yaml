@@ -34,3 +34,4 @@ model:                         # RLlib DefaultModelConfig fields
   fcnet_hiddens: [256, 128]
   fcnet_activation: elu
   vf_share_layers: false
+  init_std: 0.3                # ours: the policy's initial action std (RLlib's default head starts near 1)
