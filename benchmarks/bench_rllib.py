@@ -15,13 +15,13 @@ learner. Rows:
   ``--envs``/2 robots) and 2 env runners of ``--envs`` robots each (twice the batch);
 - the defaults switched off one at a time: 1 env runner with ``--envs``/4 robots (a 4× longer rollout, the
   same batch), and 1 env runner whose env keeps its info dict (no ``LeanInfo``);
-- *RLlib sampler alone* (``SingleAgentEnvRunner.sample`` in this process, no update) and *RLlib learner
-  alone* (PPO on an instant env of the same spaces, 0 env runners): the two halves of RLlib's step.
+- *RLlib sampler alone* (``SingleAgentEnvRunner.sample`` in this process, no update; ``--threads`` threads
+  and one) and RLlib PPO on an instant env of the same spaces (0 env runners): the parts of RLlib's step.
 
 Every PPO rate counts the iterations after the first (warm-up). The last column divides by rsl_rl's rate from
-this run. The closing line splits one env step (µs): physics and reference (env alone), what RLlib's sampler
-adds (sampler alone − env alone) and RLlib's update with its bookkeeping (learner alone), and the 1-thread
-env's cost per robot-step per core: the numbers ``docs/scaling.md`` projects from.
+this run. The closing line splits one env step (µs): on one core physics and reference (env alone) and what
+RLlib's sampler adds to it (sampler alone − env alone), and the learner's share (1/rate of PPO with 0 env
+runners − 1/rate of the sampler alone, same threads): the numbers ``docs/scaling.md`` projects from.
 """
 
 from __future__ import annotations
@@ -116,9 +116,12 @@ def rllib_rate(args, runners: int, envs: int, rollout: int, cpus: int, env: str 
         algo.stop()
 
 
-def rllib_sampling_rate(args, envs: int, rollout: int) -> float:
-    """Env steps/s of RLlib's sampler alone (``SingleAgentEnvRunner.sample`` in this process, no update)."""
-    algo = rllib_config(args, 0, envs, rollout, args.threads).build_algo()
+def rllib_sampling_rate(args, envs: int, rollout: int, threads: int) -> float:
+    """Env steps/s of RLlib's sampler alone (``SingleAgentEnvRunner.sample`` in this process, no update), with
+    ``threads`` numba and torch threads."""
+    algo = rllib_config(
+        argparse.Namespace(**{**vars(args), "threads": threads}), 0, envs, rollout, threads
+    ).build_algo()
     try:
         er = algo.env_runner
         er.sample()
@@ -198,20 +201,27 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for name, k, envs, rollout, cpus, env in runs:
             rows.append((name, rllib_rate(args, k, envs, rollout, cpus, env)))
-        sampler = rllib_sampling_rate(args, n, T)
+        rate0 = rows[3][1]  # RLlib PPO, 0 env runners
+        sampler = rllib_sampling_rate(args, n, T, args.threads)
+        sampler_1 = rllib_sampling_rate(args, n, T, 1)
         learner = rllib_rate(args, 0, n, T, args.threads, "rh1_instant")
+        torch.set_num_threads(args.threads)
     finally:
         ray.shutdown()
-    rows.insert(3, (f"RLlib sampler alone ({n} robots, in this process, no update)", sampler))
-    rows.insert(4, (f"RLlib learner alone (PPO on an instant env, {n} robots)", learner))
+    rows[3:3] = [
+        (f"RLlib sampler alone ({n} robots, in this process, no update, {args.threads} threads)", sampler),
+        (f"RLlib sampler alone ({n} robots, 1 thread)", sampler_1),
+        (f"RLlib PPO on an instant env (0 env runners, {n} robots)", learner),
+    ]
     print("\n| what | env steps/s | / rsl_rl PPO |\n|---|---|---|")
     for name, rate in rows:
         print(f"| {name} | {rate:,.0f} | {rate / rsl:.2f} |")
-    phys, over, learn = 1e6 / env_rate, 1e6 / sampler - 1e6 / env_rate, 1e6 / learner
+    learn = 1e6 / rate0 - 1e6 / sampler
     print(
-        f"\nper env step (µs, {args.threads} cores): physics and reference {phys:.0f}, RLlib's sampler on top "
-        f"{over:.0f}, RLlib's PPO update and bookkeeping {learn:.0f}; 1-thread env: {1e6 / env_1:.0f} µs per "
-        f"robot-step per core"
+        f"\nper env step (µs): on one core, physics and reference {1e6 / env_1:.1f}, with RLlib's sampler "
+        f"{1e6 / sampler_1:.1f} (its overhead {1e6 / sampler_1 - 1e6 / env_1:.1f}); RLlib's PPO update and "
+        f"bookkeeping on the learner ({args.threads} threads) {learn:.1f} (= 1/PPO with 0 env runners − 1/sampler "
+        f"alone); rsl_rl's whole step {1e6 / rsl:.1f}"
     )
     return 0
 
