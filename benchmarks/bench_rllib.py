@@ -116,22 +116,49 @@ def rllib_rate(args, runners: int, envs: int, rollout: int, cpus: int, env: str 
         algo.stop()
 
 
-def rllib_sampling_rate(args, envs: int, rollout: int, threads: int) -> float:
+class _Timed:
+    """A callable that adds up its wall time (the rest of its attributes pass through)."""
+
+    def __init__(self, fn) -> None:
+        self.fn, self.seconds = fn, 0.0
+
+    def __call__(self, *a, **k):
+        t = time.perf_counter()
+        try:
+            return self.fn(*a, **k)
+        finally:
+            self.seconds += time.perf_counter() - t
+
+    def __getattr__(self, name: str):
+        return getattr(self.fn, name)
+
+
+def rllib_sampling_rate(args, envs: int, rollout: int, threads: int) -> tuple[float, dict]:
     """Env steps/s of RLlib's sampler alone (``SingleAgentEnvRunner.sample`` in this process, no update), with
-    ``threads`` numba and torch threads."""
-    algo = rllib_config(
-        argparse.Namespace(**{**vars(args), "threads": threads}), 0, envs, rollout, threads
-    ).build_algo()
+    ``threads`` numba and torch threads; and the parts of its step, timed around RLlib's calls (µs per
+    robot-step)."""
+    one = argparse.Namespace(**{**vars(args), "threads": threads})
+    algo = rllib_config(one, 0, envs, rollout, threads).build_algo()
     try:
         er = algo.env_runner
         er.sample()
+        parts = {
+            "env.step (physics, reference, reward)": _Timed(er.env.env.step),
+            "module forward (torch)": _Timed(er.module.forward_exploration),
+            "env-to-module connectors": _Timed(er._env_to_module),
+            "module-to-env connectors (sample, unbatch, clip)": _Timed(er._module_to_env),
+        }
+        er.env.env.step, er.module.forward_exploration, er._env_to_module, er._module_to_env = parts.values()
         t0 = time.perf_counter()
         steps = 0
         for _ in range(args.iters):
             steps += sum(len(e) for e in er.sample())
-        return steps / (time.perf_counter() - t0)
+        wall = time.perf_counter() - t0
     finally:
         algo.stop()
+    out = {k: 1e6 * t.seconds / steps for k, t in parts.items()}
+    out["episode bookkeeping and the rest"] = 1e6 * wall / steps - sum(out.values())
+    return steps / wall, out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -202,8 +229,8 @@ def main(argv: list[str] | None = None) -> int:
         for name, k, envs, rollout, cpus, env in runs:
             rows.append((name, rllib_rate(args, k, envs, rollout, cpus, env)))
         rate0 = rows[3][1]  # RLlib PPO, 0 env runners
-        sampler = rllib_sampling_rate(args, n, T, args.threads)
-        sampler_1 = rllib_sampling_rate(args, n, T, 1)
+        sampler, _ = rllib_sampling_rate(args, n, T, args.threads)
+        sampler_1, parts = rllib_sampling_rate(args, n, T, 1)
         learner = rllib_rate(args, 0, n, T, args.threads, "rh1_instant")
         torch.set_num_threads(args.threads)
     finally:
@@ -223,6 +250,10 @@ def main(argv: list[str] | None = None) -> int:
         f"bookkeeping on the learner ({args.threads} threads) {learn:.1f} (= 1/PPO with 0 env runners − 1/sampler "
         f"alone); rsl_rl's whole step {1e6 / rsl:.1f}"
     )
+    print(f"\nRLlib's sampler on one core, {n} robots, by its own timers (µs per robot-step):")
+    print("| part | µs |\n|---|---|")
+    for k, v in parts.items():
+        print(f"| {k} | {v:.1f} |")
     return 0
 
 
