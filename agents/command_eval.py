@@ -4,6 +4,7 @@
     python -m agents.command_eval --policy zero --episodes 50
     python -m agents.command_eval --constant 0.19,0,0 --seconds 60 --episodes 4
     python -m agents.command_eval --breakdown --episodes 100 --seed 100   # where the velocity error comes from
+    python -m agents.command_eval --set push_impulse=18,18 capture_point_gain=1   # env arguments on top
 
 Episodes run ``--batch`` at a time in the native vector env (episode i has seed ``seed + i``).
 Metrics, per episode, then averaged over episodes:
@@ -170,7 +171,15 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--constant", default=None, help="vx,vy,wz held for every episode instead of drawn commands")
     ap.add_argument("--window", type=float, default=1.7, help="velocity averaging window (s)")
     ap.add_argument("--breakdown", action="store_true", help="the velocity error by time since a command change")
+    ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE", help="Rh1Walk-v1 arguments (a,b for a range)")
     args = ap.parse_args(argv)
+    env_kwargs = {}
+    for item in args.set:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise SystemExit(f"--set {item!r}: expected NAME=VALUE")
+        parts = [float(x) for x in value.split(",")]
+        env_kwargs[name] = tuple(parts) if len(parts) > 1 else parts[0]
     if args.breakdown:
         t0 = time.perf_counter()
         print(
@@ -186,7 +195,7 @@ def main(argv: list[str] | None = None) -> None:
         return
     constant = None if args.constant is None else tuple(float(x) for x in args.constant.split(","))
     t0 = time.perf_counter()
-    m = run(args.policy, args.episodes, args.seed, args.batch, args.seconds, constant, args.window)
+    m = run(args.policy, args.episodes, args.seed, args.batch, args.seconds, constant, args.window, **env_kwargs)
     print(HEADER)
     label = args.policy + ("" if constant is None else f" at {args.constant}")
     print(m.row(label))

@@ -7,6 +7,10 @@ action_mode: residual          # residual (targets = reference + scale·a) | abs
 residual_scale: 0.25           # rad at a = ±1, residual and pose modes
 reference_init: [0.0, 0.0]     # v1: an episode starts t0 ~ U(range) s into its reference walk, at its pose and
                                # velocity (reference state initialisation, DeepMimic); [0, 0]: standing
+capture_point:                 # v1: capture-point stepping. At each step commit, the step moves by
+  gain: 0.0                    #   gain × (|Δξ| − deadband) along Δξ, Δξ = measured − reference capture point
+  deadband: 0.03               #   ξ = c + ċ/ω (m); at most max (m). gain 0: off (the default)
+  max: 0.15
 feedforward: true              # add the reference's contact-consistent inverse-dynamics torques (residual, absolute)
 kp_leg: 2000.0                 # joint PD, N·m/rad (legs) — the scripted controller's gains
 kd_leg: 40.0

@@ -109,6 +109,8 @@ class CommandCore:
         self.pushes = np.zeros(N, dtype=np.int64)
         self._rows = np.arange(N)
         self.footsteps_in_info = True
+        self._cp_com = np.zeros((N, 2))  # the COG at the last control step (capture-point stepping)
+        self._omega = math.sqrt(float(np.linalg.norm(m.gravity)) / p.com_height)
 
     # -- commands -----------------------------------------------------------------------------------------
     def _check_command_ranges(self) -> None:
@@ -213,6 +215,7 @@ class CommandCore:
         self.steps[i] = 0
         self._update_soonest()
         self.prev_com[i] = self.sim.com()[i]
+        self._cp_com[i] = self.prev_com[i, :2]
         lo, hi = cfg.push_interval
         self._next_push[i] = self._push_rng[i].uniform(lo, hi) if cfg.push_impulse[1] > 0 else np.inf
         self.pushes[i] = 0
@@ -228,6 +231,8 @@ class CommandCore:
         self._commands_due()
         if cfg.push_impulse[1] > 0:
             self._push_due()
+        if cfg.capture_point_gain > 0.0:
+            self._capture_point_offsets()
         a = np.clip(actions, -1.0, 1.0)
         k = self.sample_index()[None, :] + np.arange(self.chunks)[:, None]  # (chunks, N)
         slots = k % RING
@@ -249,6 +254,22 @@ class CommandCore:
         self._tick += 1
         self.gen.advance(self.chunks)
         return diverged
+
+    def _capture_point_offsets(self) -> None:
+        """Capture-point stepping (``OnlineGait`` module doc, item 1): the measured capture point
+        ξ = c + ċ/ω, ω = √(g/z_c) (the linear inverted pendulum's divergent component, Pratt 2006,
+        Englsberger 2015), against the reference's at the present sample; the next step committed moves by
+        gain × (|Δξ| − deadband) along Δξ, at most ``capture_point.max``."""
+        cfg = self.config
+        c = self.sim.com()[:, :2]
+        cdot = (c - self._cp_com) / self.control_dt  # the COG's velocity over the last control period
+        self._cp_com[:] = c
+        slot = self.sample_index() % RING
+        R = self.gen.rings
+        err = (c + cdot / self._omega) - (R["com"][self._rows, slot, :2] + R["com_vel"][self._rows, slot] / self._omega)
+        size = np.linalg.norm(err, axis=1)
+        excess = np.clip(cfg.capture_point_gain * (size - cfg.capture_point_deadband), 0.0, cfg.capture_point_max)
+        self.gen.set_step_offset(err * (excess / np.maximum(size, 1e-12))[:, None])
 
     # -- observation and reward -----------------------------------------------------------------------------
     def evaluate(

@@ -84,7 +84,10 @@ per robot. A NaN, a wrong shape or a command beyond reach raises ``ValueError`` 
 ``gymnasium.make("Rh1Walk-v1", config=None, **kwargs)``: every argument of v0 (``configs/env.yaml``),
 plus ``command_ranges``, ``command_zero_probability``, ``command_interval``, ``start_delay`` and
 ``reference_init`` (an episode starts U(range) s into its reference walk, at the reference's pose and
-velocity: reference state initialisation; default [0, 0], standing); the ``gait`` ranges of v0 are not
+velocity: reference state initialisation; default [0, 0], standing) and ``capture_point_gain``,
+``capture_point_deadband``, ``capture_point_max`` (capture-point stepping: each step, at its commit and
+again at its lift-off, moves by gain × (|Δξ| − deadband) along Δξ, the measured capture point
+c + ċ/ω less the reference's; default gain 0, off); the ``gait`` ranges of v0 are not
 used. ``render_mode="rerun"`` logs every step (the command and the
 measured velocity in ``plots/velocity``).
 
@@ -93,7 +96,7 @@ measured velocity in ``plots/velocity``).
 * v1: velocity commands, online references, 20 s episodes, observation with the command (105 numbers),
   velocity and yaw-rate rewards. Before any release (0.1.0) its footsteps moved from being committed
   at lift-off to the landing before (references differ after a command change); ``action_mode`` pose
-  and ``reference_init`` were added with defaults that change nothing.
+  ``reference_init`` and ``capture_point`` were added with defaults that change nothing.
 * v0: one precomputed 8-step gait per episode (``rh1_env.walk_env``).
 """
 

@@ -127,6 +127,9 @@ class EnvConfig:
     command_interval: tuple = (4.0, 10.0)
     start_delay: float = 0.7  # s from a command given while standing to the first weight shift
     reference_init: tuple = (0.0, 0.0)  # v1: s into the reference walk at which an episode starts, drawn
+    capture_point_gain: float = 0.0  # v1: next step moved by gain × the capture-point error beyond the deadband
+    capture_point_deadband: float = 0.03  # m
+    capture_point_max: float = 0.15  # m, the largest step offset
     min_pelvis_height: float = 0.45
     max_tilt: float = 0.8
     terminate_on_non_foot_contact: bool = True
@@ -176,6 +179,13 @@ class EnvConfig:
                     raise EnvConfigError("disturbances must be a mapping")
                 for k2, v2 in val.items():
                     flat[k2 if k2.startswith("push_") else f"push_{k2}"] = v2
+            elif key == "capture_point":
+                if not isinstance(val, dict):
+                    raise EnvConfigError("capture_point must be a mapping")
+                for k2, v2 in val.items():
+                    if k2 not in ("gain", "deadband", "max"):
+                        raise EnvConfigError(f"capture_point.{k2}: unknown field; fields: gain, deadband, max")
+                    flat[f"capture_point_{k2}"] = v2
             elif key == "termination":
                 if not isinstance(val, dict):
                     raise EnvConfigError("termination must be a mapping")
@@ -269,6 +279,9 @@ class EnvConfig:
         if out["command_interval"][0] <= 0.0:
             raise EnvConfigError(f"commands.interval must be > 0 s, got {list(out['command_interval'])}")
         out["start_delay"] = _num(c.start_delay, "commands.start_delay", 0.0, 10.0)
+        out["capture_point_gain"] = _num(c.capture_point_gain, "capture_point.gain", 0.0, 2.0)
+        out["capture_point_deadband"] = _num(c.capture_point_deadband, "capture_point.deadband", 0.0, 1.0)
+        out["capture_point_max"] = _num(c.capture_point_max, "capture_point.max", 0.0, 1.0)
         out["reference_init"] = _range(c.reference_init, "reference_init")
         if not 0.0 <= out["reference_init"][0] <= out["reference_init"][1] <= 20.0:
             raise EnvConfigError(f"reference_init must be a range within [0, 20] s, got {list(c.reference_init)}")
@@ -497,6 +510,8 @@ class WalkCore:
         self._pose = crouched_configuration(m)[7:]  # the nominal standing pose (action_mode pose)
         if config.reference_init != (0.0, 0.0):
             raise EnvConfigError("reference_init: Rh1Walk-v0 starts every episode at its gait's start; use Rh1Walk-v1")
+        if config.capture_point_gain > 0.0:
+            raise EnvConfigError("capture_point.gain: Rh1Walk-v0 replays a precomputed gait; use Rh1Walk-v1")
         self.mg = m.total_mass * float(np.linalg.norm(m.gravity))
         self._rows = np.arange(N)
         self._T = np.ones(N, dtype=np.int64)

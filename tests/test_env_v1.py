@@ -99,6 +99,8 @@ def test_bad_commands_raise(command, match) -> None:
         ({"command_ranges": {"vz": [0, 1]}}, "commands.vz"),
         ({"command_interval": [0.0, 1.0]}, "commands.interval"),
         ({"command_zero_probability": 2.0}, "commands.zero_probability"),
+        ({"capture_point_gain": -1.0}, "capture_point.gain"),
+        ({"capture_point_deadband": float("nan")}, "capture_point.deadband"),
     ],
 )
 def test_bad_command_config_names_the_field(kwargs, match) -> None:
@@ -116,6 +118,11 @@ def test_bad_yaml_commands_section(tmp_path) -> None:
     path = tmp_path / "env.yaml"
     path.write_text(yaml.safe_dump(cfg))
     with pytest.raises(EnvConfigError, match=r"commands\.speed"):
+        gym.make("Rh1Walk-v1", config=str(path))
+    cfg["commands"].pop("speed")
+    cfg["capture_point"]["lag"] = 1.0
+    path.write_text(yaml.safe_dump(cfg))
+    with pytest.raises(EnvConfigError, match=r"capture_point\.lag"):
         gym.make("Rh1Walk-v1", config=str(path))
 
 

@@ -336,3 +336,57 @@ def test_fast_forward_gives_the_samples_of_making_every_one(model) -> None:
     for name in ("q", "tau", "com", "com_vel", "zmp", "cart_zmp", "feet", "contact", "mb_zmp", "steps"):
         for k in range(front - 9, front - 4):
             np.testing.assert_array_equal(gens[0].sample(name, k), gens[1].sample(name, k), err_msg=f"{name}[{k}]")
+
+
+def test_a_step_offset_moves_the_step_about_to_swing_and_every_later_one(model) -> None:
+    """Capture-point stepping: an offset set in a double support moves that step's target by it at its
+    lift-off, and every later footstep and, once the preview settles, the COG by the same translation
+    (the planner is translation-invariant; the oracle is the same walk without the offset)."""
+    p = GaitParams.from_yaml()
+    gen = OnlineGait(2, p, model, start_delay=0.8)
+    for i in range(2):
+        gen.reset(i, command=[0.1, 0.0, 0.0])
+    k = 0
+    while not (gen.ph[0, 0] == 2 and gen.ph[0, 3] >= 0 and k > 400):  # a double support in mid-walk
+        gen.advance(1)
+        k += 1
+    swing = int(gen.ph[0, 3])
+    off = np.array([0.03, 0.04 if swing == 0 else -0.04])  # ahead and out to the swing foot's side
+    gen.set_step_offset(off, [1])
+    while gen.ph[0, 0] != 3:
+        gen.advance(1)
+    np.testing.assert_allclose(gen.ph[1, 12:14] - gen.ph[0, 12:14], off, atol=1e-12)
+    assert gen.ph[1, 14] == gen.ph[0, 14]
+    assert not gen.ph[:, 27:29].any()  # used up
+    for _ in range(3):  # the next three landings
+        while gen.ph[0, 0] == 3:
+            gen.advance(1)
+        while gen.ph[0, 0] != 3:
+            gen.advance(1)
+        np.testing.assert_allclose(gen.ph[1, 12:14] - gen.ph[0, 12:14], off, atol=1e-12)
+    gen.advance(400)
+    k = int(gen.frontier[0]) - 1
+    com = gen.sample("com", k)
+    np.testing.assert_allclose(com[1, :2] - com[0, :2], off, atol=1e-3)
+
+
+def test_a_large_step_offset_is_cut_to_the_step_limits(model) -> None:
+    p = GaitParams.from_yaml()
+    gen = OnlineGait(1, p, model, start_delay=0.8)
+    gen.reset(0, command=[0.19, 0.0, 0.0])
+    lmax, smax = p.max_step_length, p.max_side_step
+    for _ in range(6):  # six steps, each given a 1 m offset forward and out
+        while gen.ph[0, 0] != 2:
+            gen.advance(1)
+        swing = int(gen.ph[0, 3])
+        gen.set_step_offset([1.0, 1.0 if swing == 0 else -1.0])
+        stance = gen.ph[0, 6 + 3 * (1 - swing) : 9 + 3 * (1 - swing)].copy()
+        while gen.ph[0, 0] != 3:
+            gen.advance(1)
+        d = gen.ph[0, 12:14] - stance[:2]  # swing target from the stance sole (heading 0)
+        advance, side = abs(d[0]), abs(d[1]) - p.step_width
+        assert (advance / lmax) ** 2 + (side / smax) ** 2 <= 1.0 + 1e-9
+        assert side >= -1e-9
+    gen.advance(200)  # the IK reaches every sole (an out-of-reach sole raises)
+    with pytest.raises(ValueError, match="offset"):
+        gen.set_step_offset([np.nan, 0.0])

@@ -26,6 +26,11 @@ makes the same pattern causally, one 5 ms sample at a time, from a velocity comm
    foot, as the batch planner's last step) and the ZMP then returns to mid-feet: the robot
    stands. A command from standing starts a walk ``start_delay`` later (the preview needs to
    see the first weight shift coming), first swinging the foot on the side of the motion.
+   **Capture-point stepping** (``set_step_offset``; the environment's ``capture_point``
+   section): the next step committed moves its mid-path point by a world-frame offset, within the
+   step limits (advance ±``max_step_length``, side step within [0, ``max_side_step``] toward the
+   swing side), and the commit uses the offset up; every later footstep follows from it. Closing
+   steps take none. The environment sets it from the capture-point error after a push.
 2. **ZMP reference** (Kajita 2003): at mid-feet while standing, at the stance sole during single
    support, linear between soles during double support. Piecewise linear in time, so the preview
    sum Σ_{j=1}^{N} Gp(j) p_ref(k + j) over the planned segments is exact in closed form with the
@@ -83,7 +88,8 @@ P_TGT = 12  # swing target (x, y, yaw)
 P_A, P_B = 15, 17  # double-support ZMP from A to B
 P_PREV = 19  # the command the last committed step was made with (3)
 P_NTGT, P_NCLOSE, P_NNS = 22, 25, 26  # the next step, committed at the landing before its lift-off
-P_SIZE = 27
+P_OFF = 27  # step offset (x, y) for the next step committed (capture-point stepping), used up by that commit
+P_SIZE = 29
 
 # other per-robot state
 S_X = 0  # cart state (3 rows c, ċ, c̈) × (x, y): 0:6, row-major
@@ -99,7 +105,8 @@ S_PLAN_END = 18  # the cached plan covers samples before this one (−1: remake 
 S_NSEG = 19  # its segment count
 S_CMD = 20  # the command it was made with (3)
 S_ECMD = 23  # the command the planner follows (3), slewed toward the command given
-S_SIZE = 26
+S_POFF = 26  # the step offset the cached plan was made with (2)
+S_SIZE = 28
 PLAN_MARGIN = 160  # samples planned beyond the horizon, so the plan is remade about every 0.8 s at most
 
 # parameters (float64)
@@ -166,8 +173,21 @@ def _single_samples(cmd: np.ndarray, par: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def _plan_step(ph: np.ndarray, swing: int, cmd: np.ndarray, par: np.ndarray, ns: float, out: np.ndarray) -> None:
-    """out = (x, y, yaw) of the swing foot's target from the stance foot and the command (module doc)."""
+def _plan_step(
+    ph: np.ndarray,
+    swing: int,
+    cmd: np.ndarray,
+    par: np.ndarray,
+    ns: float,
+    out: np.ndarray,
+    ox: float = 0.0,
+    oy: float = 0.0,
+) -> None:
+    """out = (x, y, yaw) of the swing foot's target from the stance foot and the command (module doc), its
+    mid-path point moved by the world-frame offset (ox, oy) (capture-point stepping, module doc item 1) as far
+    as the step limits allow: the advance within ±``max_step_length`` (less a turn's outer-foot share), the
+    side step within [0, ``max_side_step``] toward the swing foot's side (the feet never closer than
+    ``step_width``)."""
     stance = 1 - swing
     sx, sy, th = ph[P_FEET + 3 * stance], ph[P_FEET + 3 * stance + 1], ph[P_FEET + 3 * stance + 2]
     w = par[PR_W]
@@ -183,6 +203,24 @@ def _plan_step(ph: np.ndarray, swing: int, cmd: np.ndarray, par: np.ndarray, ns:
         lat = min(max(2.0 * cmd[1] * T, -par[PR_MAXS]), par[PR_MAXS])
     chord = th + 0.5 * d
     cc, sc = math.cos(chord), math.sin(chord)
+    if ox != 0.0 or oy != 0.0:
+        # the offset in the chord frame, shrunk until the step is within the limits' ellipse
+        # (L/lmax)² + (λ/max_side_step)² ≤ max(1, the planned step's): the legs reach the corners of the box
+        # only one axis at a time
+        fo, lo = cc * ox + sc * oy, -sc * ox + cc * oy
+        ms = par[PR_MAXS]
+        r0 = max(1.0, (L / max(lmax, 1e-9)) ** 2 + (lat / ms) ** 2)
+        f = 1.0
+        for _ in range(30):
+            L1 = min(max(L + f * fo, -lmax), lmax)
+            lat1 = lat + f * lo
+            lat1 = min(max(lat1, 0.0), ms) if swing == 0 else min(max(lat1, -ms), 0.0)
+            if (L1 / max(lmax, 1e-9)) ** 2 + (lat1 / ms) ** 2 <= r0 + 1e-12:
+                break
+            f *= 0.8
+        else:
+            L1, lat1 = L, lat
+        L, lat = L1, lat1
     px += L * cc - lat * sc
     py += L * sc + lat * cc
     th2 = th + d
@@ -215,9 +253,15 @@ def _commit_step(ph: np.ndarray, side: int, cmd: np.ndarray, par: np.ndarray, tg
         for a in range(3):
             step[a] = cmd[a]
     ns = _single_samples(step, par)
-    _plan_step(ph, side, step, par, ns, tgt)
+    close = _is_zero(step, eps)
+    if close:  # a closing step lands beside the stance foot: no offset
+        _plan_step(ph, side, step, par, ns, tgt)
+    else:  # the step offset is used up by this commit
+        _plan_step(ph, side, step, par, ns, tgt, ph[P_OFF], ph[P_OFF + 1])
+        ph[P_OFF] = 0.0
+        ph[P_OFF + 1] = 0.0
     ph[P_NTGT], ph[P_NTGT + 1], ph[P_NTGT + 2] = tgt[0], tgt[1], tgt[2]
-    ph[P_NCLOSE] = 1.0 if _is_zero(step, eps) else 0.0
+    ph[P_NCLOSE] = 1.0 if close else 0.0
     ph[P_NNS] = ns
 
 
@@ -244,6 +288,12 @@ def _advance_phase(ph: np.ndarray, cmd: np.ndarray, par: np.ndarray, tgt: np.nda
             ph[P_K0] = k1
             ph[P_K1] = INF
             return
+        if ph[P_NCLOSE] < 0.5 and (ph[P_OFF] != 0.0 or ph[P_OFF + 1] != 0.0):
+            # capture-point stepping: the step about to swing is re-planned with the latest offset
+            _plan_step(ph, side, ph[P_PREV : P_PREV + 3], par, ph[P_NNS], tgt, ph[P_OFF], ph[P_OFF + 1])
+            ph[P_NTGT], ph[P_NTGT + 1], ph[P_NTGT + 2] = tgt[0], tgt[1], tgt[2]
+            ph[P_OFF] = 0.0
+            ph[P_OFF + 1] = 0.0
         for c in range(3):
             ph[P_TGT + c] = ph[P_NTGT + c]
         ph[P_CLOSE] = ph[P_NCLOSE]
@@ -588,10 +638,18 @@ def _make_sample(
             st[S_STEPS] += 1
     Nh = int(par[PR_N])
     # the plan is remade after an event, a command change, or when the horizon outruns it
-    if K + Nh + 1 > st[S_PLAN_END] or cmd[0] != st[S_CMD] or cmd[1] != st[S_CMD + 1] or cmd[2] != st[S_CMD + 2]:
+    if (
+        K + Nh + 1 > st[S_PLAN_END]
+        or cmd[0] != st[S_CMD]
+        or cmd[1] != st[S_CMD + 1]
+        or cmd[2] != st[S_CMD + 2]
+        or ph[P_OFF] != st[S_POFF]
+        or ph[P_OFF + 1] != st[S_POFF + 1]
+    ):
         st[S_NSEG] = _plan_horizon(ph, cmd, par, K + Nh + 1 + PLAN_MARGIN, seg, steps, vph, tgt)
         st[S_PLAN_END] = K + Nh + 1 + PLAN_MARGIN
         st[S_CMD], st[S_CMD + 1], st[S_CMD + 2] = cmd[0], cmd[1], cmd[2]
+        st[S_POFF], st[S_POFF + 1] = ph[P_OFF], ph[P_OFF + 1]
     n = int(st[S_NSEG])
     _zmp_at(seg, n, K, zr)
     ox, oy = st[S_ORIG], st[S_ORIG + 1]
@@ -1115,6 +1173,19 @@ class OnlineGait:
             full = self.command.copy()
             full[idx] = c
             self.command[:] = self.validate_command(full)
+
+    def set_step_offset(self, offset: Array, robots: NDArray | None = None) -> None:
+        """Move the next step each robot commits by ``offset`` (x, y) world-frame metres (capture-point
+        stepping, module doc item 1), within the step limits; the commit uses it up. (N, 2) or, with
+        ``robots``, (len(robots), 2) or (2,)."""
+        idx = self._all if robots is None else np.atleast_1d(np.asarray(robots, dtype=np.int64))
+        o = np.asarray(offset, dtype=float)
+        o = np.broadcast_to(o, (len(idx), 2)) if o.shape == (2,) else o
+        if o.shape != (len(idx), 2):
+            raise ValueError(f"offset must have shape (2,) or ({len(idx)}, 2), got {o.shape}")
+        if not np.isfinite(o).all():
+            raise ValueError(f"offset must be finite, got {o[~np.isfinite(o).all(axis=1)].tolist()}")
+        self.ph[idx, P_OFF : P_OFF + 2] = o
 
     def reset(self, i: int, x: float = 0.0, y: float = 0.0, yaw: float = 0.0, command: Array | None = None) -> None:
         """Robot i standing, mid-feet at (x, y) with heading ``yaw``, the cart at rest above it; then
