@@ -230,7 +230,7 @@ class MujocoBatchSimulator:
             w = float(mm.dof_invweight0[self._vadr[j]])
             k_lim, d_lim = I_j[j] * cfg.limit_frequency**2, 2.0 * cfg.limit_damping_ratio * I_j[j] * cfg.limit_frequency
             if k_lim > 0:
-                mm.jnt_solref[jj] = direct_solref(k_lim, d_lim, w)
+                mm.jnt_solref[jj] = direct_solref(k_lim, d_lim, w, d)
                 mm.jnt_solimp[jj] = [d, d, 0.001, 0.5, 2.0]
             else:
                 mm.jnt_limited[jj] = 0
@@ -241,7 +241,7 @@ class MujocoBatchSimulator:
         mm.geom_pos[self._floor_geom] = [0.0, 0.0, fl.height]
         for i in range(mm.npair):
             w = float(mm.body_invweight0[self._pair_body[i], 0])
-            mm.pair_solref[i] = direct_solref(fl.stiffness, fl.damping, w)
+            mm.pair_solref[i] = direct_solref(fl.stiffness, fl.damping, w, d)
             mm.pair_solimp[i] = [d, d, 0.001, 0.5, 2.0]
             mm.pair_solreffriction[i] = [-1.0, -d / (2.0 * self.dt)]  # B_t = −solreffriction[1]/d = 1/(2h)
             mm.pair_friction[i] = [fl.friction, fl.friction, 0.0, 0.0, 0.0]
