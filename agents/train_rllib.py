@@ -22,6 +22,8 @@ one dict per robot. So
 - many robots per runner (64): the module's forward pass and the env call are per runner, not per robot;
 - a long rollout fragment (32 steps per robot), so the per-``sample()`` costs (weight sync, episode cuts,
   metrics) are spread over 2048 steps;
+- no action unsquash/clip connector pass (``normalize_actions=False, clip_actions=False``): the env clips
+  the actions to [−1, 1] in its compiled step, RLlib's pass copies and clips them robot by robot;
 - no observation filter connector (``MeanStdFilter`` adds a per-robot pass per step): the policy sees the
   raw observation.
 
@@ -268,7 +270,14 @@ def build_config(cfg: dict, num_env_runners: int | None = None):
         env_config["threads"] = int(cfg["torch_threads"])
     return (
         PPOConfig()
-        .environment(env=ENV_NAME, env_config=env_config, disable_env_checking=True)
+        # the env clips actions to its box itself: RLlib's per-robot unsquash/clip pass would be a second one
+        .environment(
+            env=ENV_NAME,
+            env_config=env_config,
+            disable_env_checking=True,
+            normalize_actions=False,
+            clip_actions=False,
+        )
         .env_runners(
             num_env_runners=k,
             num_envs_per_env_runner=int(cfg["envs_per_runner"]),
