@@ -133,7 +133,19 @@ def make_policy(name: str, env, seed: int = 0):
     return SB3Policy(path, env)
 
 
-POLICY_ENV = ("action_mode", "residual_scale", "feedforward", "kp_leg", "kd_leg", "kp_upper", "kd_upper")
+# what a policy acts in (checked, and passed to the env it is evaluated in); rewards and episode conditions are not
+POLICY_ENV = (
+    "action_mode",
+    "residual_scale",
+    "feedforward",
+    "kp_leg",
+    "kd_leg",
+    "kp_upper",
+    "kd_upper",
+    "capture_point_gain",
+    "capture_point_deadband",
+    "capture_point_max",
+)
 
 
 def policy_env_kwargs(spec: str) -> dict:
@@ -165,7 +177,7 @@ class RslRlPolicy:
         if env is not None:
             cfg = env.unwrapped.config if hasattr(env, "unwrapped") else env.config
             for key, val in self.actor.env_kwargs.items():
-                if key in ("reference_init", "push_impulse", "push_interval"):  # episode conditions, not the policy's
+                if key not in POLICY_ENV:  # rewards and episode conditions: not what the policy acts in
                     continue
                 have = getattr(cfg, key, None)
                 if have is not None and not _same(have, val):
@@ -190,7 +202,7 @@ class RllibPolicy:
         if env is not None:
             cfg = env.unwrapped.config if hasattr(env, "unwrapped") else env.config
             for key, val in self.actor.env_kwargs.items():
-                if key in ("reference_init", "push_impulse", "push_interval"):  # episode conditions, not the policy's
+                if key not in POLICY_ENV:  # rewards and episode conditions: not what the policy acts in
                     continue
                 have = getattr(cfg, key, None)
                 if have is not None and not _same(have, val):

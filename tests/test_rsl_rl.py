@@ -100,3 +100,22 @@ def test_a_few_iterations_checkpoint_resume_and_the_policy_acts(tmp_path) -> Non
 def test_bad_config_names_the_field(change, match) -> None:
     with pytest.raises(ValueError, match=match):
         load_config({**TINY, **change})
+
+
+def test_a_policy_plays_under_other_rewards_but_not_other_actions() -> None:
+    """The shipped 2-hour policy trained under its own reward weights: the env it plays in may reward
+    differently (evaluation does not read rewards), but a different action scale is refused, named."""
+    from pathlib import Path
+
+    from agents.policies import make_policy, policy_env_kwargs
+
+    spec = str(Path(__file__).resolve().parents[1] / "agents" / "pretrained" / "rsl_scratch_2h.pt")
+    kwargs = policy_env_kwargs(spec)
+    assert "reward_weights" not in kwargs and kwargs["action_mode"] == "pose"
+    env = Rh1WalkV1VectorEnv(2, parallel=False, **kwargs)
+    obs, _ = env.reset(seed=[0, 1])
+    a = make_policy(spec, env)(obs)
+    assert a.shape == (2, 21) and np.all(np.isfinite(a))
+    bad = Rh1WalkV1VectorEnv(2, parallel=False, **{**kwargs, "residual_scale": 0.25})
+    with pytest.raises(ValueError, match="residual_scale"):
+        make_policy(spec, bad)

@@ -1,0 +1,61 @@
+# The run config of rsl_scratch_2h.pt: rsl_scratch.pt (configs/rsl_rl/scratch.yaml, 49 min) resumed with
+# configs/rsl_rl/scratch_stage2.yaml for the remaining 71 minutes of the 2-hour budget (a tighter velocity
+# kernel): 120.0 min, 19,826 iterations, 40.6M env steps in all (stage 2: 18.1M at 4,243 steps/s, the CPU
+# shared with other work for part of it). docs/curves/rsl_scratch_2h.csv is the whole curve.
+seed: 0
+n_envs: 64
+max_iterations: 50000
+max_episode_length: 1000
+torch_threads: 2
+init_at_random_ep_len: true
+max_minutes: 71
+env:
+  action_mode: pose
+  residual_scale: 0.5
+  feedforward: false
+  reference_init:
+  - 0.0
+  - 6.0
+  reward_weights:
+    velocity: 2.0
+  reward_scales:
+    velocity: 0.1
+    yaw_rate: 0.2
+runner:
+  num_steps_per_env: 32
+  save_interval: 100
+  obs_groups:
+    actor:
+    - policy
+    critic:
+    - critic
+  algorithm:
+    class_name: PPO
+    num_learning_epochs: 5
+    num_mini_batches: 4
+    clip_param: 0.2
+    gamma: 0.99
+    lam: 0.95
+    value_loss_coef: 1.0
+    entropy_coef: 0.005
+    learning_rate: 0.001
+    max_grad_norm: 1.0
+    schedule: adaptive
+    desired_kl: 0.01
+  actor:
+    class_name: MLPModel
+    hidden_dims:
+    - 256
+    - 128
+    activation: elu
+    obs_normalization: true
+    distribution_cfg:
+      class_name: GaussianDistribution
+      init_std: 0.3
+  critic:
+    class_name: MLPModel
+    hidden_dims:
+    - 256
+    - 128
+    activation: elu
+    obs_normalization: true
