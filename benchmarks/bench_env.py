@@ -6,7 +6,9 @@ Env steps per second and simulated seconds per wall second (steps/s × the env's
 Rh1Walk-v0 at 50 Hz, 0.015 s for Humanoid-v5), for a single env, a ``SyncVectorEnv`` of 8, and
 (Rh1Walk only) the native batched vector env of 64 and 256 robots; random actions throughout
 (episodes end and reset as they do), plus Rh1Walk's zero action (walking the reference); and
-Rh1Walk-v1 (online references): a fresh single env walking its commands and the native × 256.
+Rh1Walk-v1 (online references): a fresh single env walking its commands and the native × 256; and
+Rh1Walk-v1 on the MuJoCo backend (``backend="mujoco"``, ``docs/sim2sim.md``): single and native × 64, zero
+action, beside the same on our simulator (skipped, with a line saying so, where mujoco is not installed).
 """
 
 from __future__ import annotations
@@ -45,6 +47,18 @@ def run_vector(env, seconds: float) -> float:
     t0 = time.perf_counter()
     while time.perf_counter() - t0 < seconds:
         env.step(rng.uniform(-1.0, 1.0, shape))  # vector envs reset themselves
+        n += 1
+    return n * env.num_envs / (time.perf_counter() - t0)
+
+
+def run_vector_zero(env, seconds: float) -> float:
+    """Native vector env steps per second, zero action (walking the references: no falls, no resets)."""
+    env.reset(seed=0)
+    a = np.zeros(env.action_space.shape)
+    n = 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        env.step(a)
         n += 1
     return n * env.num_envs / (time.perf_counter() - t0)
 
@@ -93,6 +107,27 @@ def main() -> None:
     v1_256 = run_vector(v1n, T)
     rows.append(("Rh1Walk-v1, native batched × 256", v1_256, v1_256 * rh1_dt))
 
+    # Rh1Walk-v1 on MuJoCo: the same env, references and rewards, MuJoCo's physics (one MjData per robot)
+    mj = None
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        print("mujoco not installed: the MuJoCo backend rows are skipped (pip install .[mujoco])")
+    else:
+        mj1 = gym.make("Rh1Walk-v1", backend="mujoco")
+        run_single(mj1, 0.5)
+        mj_single = run_single(mj1, T, zero=True)
+        rows.append(("Rh1Walk-v1 on MuJoCo, single, zero action", mj_single, mj_single * rh1_dt))
+        ours64 = gym.make_vec("Rh1Walk-v1", num_envs=64, vectorization_mode="vector_entry_point")
+        run_vector_zero(ours64, 0.5)
+        o64 = run_vector_zero(ours64, T)
+        rows.append(("Rh1Walk-v1 (ours), native × 64, zero action", o64, o64 * rh1_dt))
+        mj64 = gym.make_vec("Rh1Walk-v1", num_envs=64, vectorization_mode="vector_entry_point", backend="mujoco")
+        run_vector_zero(mj64, 0.5)
+        m64 = run_vector_zero(mj64, T)
+        rows.append(("Rh1Walk-v1 on MuJoCo, native × 64, zero action", m64, m64 * rh1_dt))
+        mj = (mj_single, m64, o64)
+
     print(f"{os.cpu_count()} cores; {T:g} s per measurement; random actions unless stated")
     print(f"{'environment':<44}{'steps/s':>12}{'sim s / wall s':>16}")
     for name, sps, rt in rows:
@@ -104,6 +139,10 @@ def main() -> None:
         print(f"  {label:<46}{sps * rh1_dt / (hum8 * hum_dt):6.2f}×  (goal ≥ 10)")
     print(f"  {'v1 native × 256 / v0 native × 256':<46}{v1_256 / native[256]:6.2f}×  (goal ≥ 0.7)")
     print(f"  {'v1 single (fresh) / single Humanoid-v5':<46}{v1_single * rh1_dt / (hum * hum_dt):6.2f}×  (goal ≥ 1.5)")
+    if mj is not None:
+        mj_single, m64, o64 = mj
+        print(f"  {'v1 single, ours / MuJoCo backend':<46}{v1_single / mj_single:6.2f}×")
+        print(f"  {'v1 native × 64, ours / MuJoCo backend':<46}{o64 / m64:6.2f}×")
 
 
 if __name__ == "__main__":
