@@ -184,3 +184,13 @@ def test_mujoco_threads_do_not_change_the_numbers():
     assert np.array_equal(out[0], out[1])
     assert not np.array_equal(out[0][0], out[0][1])  # the push moved robot 1 only
     assert np.array_equal(out[0][0], out[0][2])
+
+
+def test_core_env_works_without_mujoco(monkeypatch):
+    """MuJoCo stays optional: the env imports and runs on ours without it; asking for it says how to get it."""
+    monkeypatch.setitem(__import__("sys").modules, "mujoco", None)
+    env = gym.make("Rh1Walk-v1")
+    env.reset(seed=0)
+    env.step(np.zeros(21, np.float32))
+    with pytest.raises(ImportError, match=r"pip install"):
+        MujocoBatchSimulator(1)
