@@ -11,8 +11,8 @@ cluster-wide env registry (``ray.tune.register_env``, as ``ENV_NAME``), not by a
 (``NameNotFound``, which RLlib reports as an ``IndexError``). The config has no env name to get wrong; each
 env runner unpickles the creator by reference and imports ``rh1_env`` where it runs.
 
-Where RLlib's time goes per env step, and the defaults that amortise it (``docs/scaling.md`` has the
-measurements): the physics is one compiled call for all robots of a runner, but RLlib then handles every
+Where RLlib's time goes per env step, and the defaults that amortise it (``docs/scaling.md`` has what the
+profiles showed): the physics is one compiled call for all robots of a runner, but RLlib then handles every
 robot in Python: the episode bookkeeping (``SingleAgentEpisode.add_env_step``), the env-to-module and
 module-to-env connectors and Gymnasium's ``DictInfoToList``, which turns the env's info dict of arrays into
 one dict per robot. So
@@ -40,7 +40,7 @@ restores the algorithm (module, optimiser, connector states, counters) and goes 
 
 Reproducibility: ``seed`` seeds torch and numpy on the learner and every env runner (RLlib: ``seed`` +
 runner index) and the robots (runner w's robot j resets with ``seed + w·envs_per_runner + j``). With one env
-runner (or none), the same seed and the same thread counts, two runs give the same losses and returns bit
+runner (or none), the same seed and the same thread counts, two runs give the same losses bit
 for bit on this machine (``tests/test_rllib.py`` checks it). With several env runners RLlib merges their
 samples in the order they arrive, so runs are reproducible only up to that order.
 """

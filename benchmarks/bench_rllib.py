@@ -170,7 +170,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--hidden", type=int, nargs="+", default=[256, 128])
     ap.add_argument("--threads", type=int, default=2, help="torch threads (learner), numba threads (env)")
     ap.add_argument("--iters", type=int, default=10, help="PPO updates timed per row")
-    ap.add_argument("--skip-ablations", action="store_true", help="only the main rows")
+    ap.add_argument("--skip-ablations", action="store_true", help="only the rows of 0, 1, 2 env runners")
     args = ap.parse_args(argv)
     import numba
     import ray
@@ -204,10 +204,10 @@ def main(argv: list[str] | None = None) -> int:
         (f"RLlib PPO, 0 env runners (the driver samples {n} robots)", 0, n, T, args.threads, None),
         (f"RLlib PPO, 1 env runner × {n} robots", 1, n, T, args.threads, None),
         (f"RLlib PPO, 2 env runners × {n // 2} robots (the same batch)", 2, n // 2, T, 1, None),
-        (f"RLlib PPO, 2 env runners × {n} robots (2× the batch)", 2, n, T, 1, None),
     ]
     if not args.skip_ablations:
         runs += [
+            (f"RLlib PPO, 2 env runners × {n} robots (2× the batch)", 2, n, T, 1, None),
             (
                 f"default off: 1 env runner × {n // 4} robots, {4 * T} steps (the same batch)",
                 1,
