@@ -165,44 +165,17 @@ def policy_env_kwargs(spec: str) -> dict:
     return {}
 
 
-class RslRlPolicy:
-    """An rsl_rl checkpoint (``model_<it>.pt`` or ``final_model.pt`` of ``rh1 train --trainer rsl_rl``) as
-    obs → action, deterministic; its run's env settings (``action_mode``, ``residual_scale``, …) must be
-    those of the env it plays in, else ``ValueError`` names the first that differs."""
+class _CheckpointPolicy:
+    """A trained actor as obs → action, deterministic; its run's env settings (``POLICY_ENV``: ``action_mode``,
+    ``residual_scale``, …) must be those of the env it plays in, else ``ValueError`` names the first that
+    differs (rewards and episode conditions may differ: evaluation does not read them)."""
 
-    def __init__(self, path: Path, env=None) -> None:
-        from agents.train_rsl import RslRlPolicy as _Actor
-
-        self.actor = _Actor(path)
+    def __init__(self, actor, path: Path, env=None) -> None:
+        self.actor = actor
         if env is not None:
             cfg = env.unwrapped.config if hasattr(env, "unwrapped") else env.config
-            for key, val in self.actor.env_kwargs.items():
-                if key not in POLICY_ENV:  # rewards and episode conditions: not what the policy acts in
-                    continue
-                have = getattr(cfg, key, None)
-                if have is not None and not _same(have, val):
-                    raise ValueError(
-                        f"{path}: the policy was trained with {key} = {val!r}, the env has {have!r}; "
-                        f"make the env with the run's env settings (RslRlPolicy.env_kwargs)"
-                    )
-        self.env_kwargs = self.actor.env_kwargs
-
-    def __call__(self, obs):
-        return self.actor(obs)
-
-
-class RllibPolicy:
-    """An RLlib checkpoint folder (``runs/<name>/checkpoint`` of ``rh1 train --engine rllib``) as obs → action,
-    deterministic; as :class:`RslRlPolicy`, its run's env settings must be those of the env it plays in."""
-
-    def __init__(self, path: Path, env=None) -> None:
-        from agents.train_rllib import RllibPolicy as _Actor
-
-        self.actor = _Actor(path)
-        if env is not None:
-            cfg = env.unwrapped.config if hasattr(env, "unwrapped") else env.config
-            for key, val in self.actor.env_kwargs.items():
-                if key not in POLICY_ENV:  # rewards and episode conditions: not what the policy acts in
+            for key, val in actor.env_kwargs.items():
+                if key not in POLICY_ENV:
                     continue
                 have = getattr(cfg, key, None)
                 if have is not None and not _same(have, val):
@@ -210,10 +183,28 @@ class RllibPolicy:
                         f"{path}: the policy was trained with {key} = {val!r}, the env has {have!r}; "
                         f"make the env with the run's env settings (policy_env_kwargs)"
                     )
-        self.env_kwargs = self.actor.env_kwargs
+        self.env_kwargs = actor.env_kwargs
 
     def __call__(self, obs):
         return self.actor(obs)
+
+
+class RslRlPolicy(_CheckpointPolicy):
+    """An rsl_rl checkpoint (``model_<it>.pt`` or ``final_model.pt`` of ``rh1 train --trainer rsl_rl``)."""
+
+    def __init__(self, path: Path, env=None) -> None:
+        from agents.train_rsl import RslRlPolicy as _Actor
+
+        super().__init__(_Actor(path), path, env)
+
+
+class RllibPolicy(_CheckpointPolicy):
+    """An RLlib checkpoint folder (``runs/<name>/checkpoint`` of ``rh1 train --engine rllib``)."""
+
+    def __init__(self, path: Path, env=None) -> None:
+        from agents.train_rllib import RllibPolicy as _Actor
+
+        super().__init__(_Actor(path), path, env)
 
 
 def _same(a, b) -> bool:
