@@ -194,3 +194,23 @@ def test_core_env_works_without_mujoco(monkeypatch):
     env.step(np.zeros(21, np.float32))
     with pytest.raises(ImportError, match=r"pip install"):
         MujocoBatchSimulator(1)
+
+
+def test_both_backends_implement_the_physics_interface():
+    """Every member of ``PhysicsBackend`` on both simulators, each method with the protocol's parameters."""
+    import inspect
+
+    from rh1_env.physics import PhysicsBackend, make_simulator
+
+    members = sorted({*PhysicsBackend.__annotations__, *(n for n in vars(PhysicsBackend) if not n.startswith("_"))})
+    assert {"states", "measurements", "step", "push", "zmp", "set_floor"} <= set(members)
+    for backend in ("ours", "mujoco"):
+        sim = make_simulator(backend, 2, parallel=False)
+        assert isinstance(sim, PhysicsBackend), backend
+        for name in members:
+            assert hasattr(sim, name), f"{backend}: {name}"
+            proto = getattr(PhysicsBackend, name, None)
+            if inspect.isfunction(proto):
+                want = list(inspect.signature(proto).parameters)
+                have = list(inspect.signature(getattr(type(sim), name)).parameters)
+                assert have[: len(want)] == want, f"{backend}.{name}{have} is not the interface's {want}"
