@@ -96,6 +96,7 @@ def breakdown(
 ) -> list[dict]:
     """The velocity error of ``play`` window by window (module doc), for the robot's COG and the reference's;
     returns one row per (time-since-change bin, from standing) class."""
+    from agents.eval_v1 import window_errors
     from agents.policies import make_policy, policy_env_kwargs
     from rh1_env.command_env import Rh1WalkV1VectorEnv
     from rh1_env.gait.online import RING
@@ -122,13 +123,9 @@ def breakdown(
     err, since, fromzero = [], [], []
     for i in range(n):
         changes = [0, *(t for t in range(1, steps + 1) if np.any(cmd[t, i] != cmd[t - 1, i]))]
-        for t in range(W, int(end[i]) + 1):
-            c = cmd[t - W + 1 : t + 1, i]
-            if np.any(np.all(np.abs(c) < 1e-12, axis=1)):
-                continue
-            h = yaw[t - W // 2, i]
-            rot = np.array([[np.cos(h), np.sin(h)], [-np.sin(h), np.cos(h)]])
-            v = [np.linalg.norm(rot @ (x[t, i] - x[t - W, i]) / (W * dt) - c[:, :2].mean(axis=0)) for x in (com, ref)]
+        ends, robot, _ = window_errors(com[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, dt)
+        _, reference, _ = window_errors(ref[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, dt)
+        for t, v in zip(ends, zip(robot, reference, strict=True), strict=True):
             last = max(x for x in changes if x <= t)
             err.append(v)
             since.append((t - last) * dt)

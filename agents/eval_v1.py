@@ -84,6 +84,27 @@ HEADER = (
 HEADER_SIM = HEADER.replace("| condition |", "| condition | simulator |", 1).replace("|---|", "|---|---|", 1)
 
 
+def window_errors(
+    com: np.ndarray, yaw: np.ndarray, cmd: np.ndarray, end: int, W: int, dt: float
+) -> tuple[list[int], list[float], list[float]]:
+    """One robot's velocity and yaw-rate errors over ``W``-step windows (module doc): for every window ending
+    at t = W … ``end`` whose command (``cmd`` (T, 3)) is non-zero throughout, |COG displacement in the
+    heading frame at mid-window / window − mean command| and |Δψ / window − mean ω_cmd| (``com`` (T, 2),
+    ``yaw`` (T,) unwrapped); returns the window ends and both errors."""
+    ends, ev, ew = [], [], []
+    for t in range(W, end + 1):
+        c = cmd[t - W + 1 : t + 1]
+        if np.any(np.all(np.abs(c) < 1e-12, axis=1)):
+            continue
+        d = com[t] - com[t - W]
+        h = yaw[t - W // 2]
+        vh = np.array([np.cos(h) * d[0] + np.sin(h) * d[1], -np.sin(h) * d[0] + np.cos(h) * d[1]])
+        ends.append(t)
+        ev.append(float(np.linalg.norm(vh / (W * dt) - c[:, :2].mean(axis=0))))
+        ew.append(abs((yaw[t] - yaw[t - W]) / (W * dt) - c[:, 2].mean()))
+    return ends, ev, ew
+
+
 def play(
     spec: str,
     seeds: list[int],
@@ -164,16 +185,7 @@ def play(
     yaw = np.unwrap(yaw, axis=0)
     ev_ep, ew_ep, walking = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
     for i in range(n):
-        ev, ew = [], []
-        for t in range(W, int(end[i]) + 1):
-            c = cmd[t - W + 1 : t + 1, i]
-            if np.any(np.all(np.abs(c) < 1e-12, axis=1)):
-                continue
-            d = com[t, i] - com[t - W, i]
-            h = yaw[t - W // 2, i]
-            vh = np.array([np.cos(h) * d[0] + np.sin(h) * d[1], -np.sin(h) * d[0] + np.cos(h) * d[1]])
-            ev.append(np.linalg.norm(vh / (W * core.control_dt) - c[:, :2].mean(axis=0)))
-            ew.append(abs((yaw[t, i] - yaw[t - W, i]) / (W * core.control_dt) - c[:, 2].mean()))
+        _, ev, ew = window_errors(com[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, core.control_dt)
         if ev:
             ev_ep[i], ew_ep[i] = np.mean(ev), np.mean(ew)
         walking[i] = len(ev) * core.control_dt
