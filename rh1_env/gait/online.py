@@ -239,6 +239,15 @@ def _first_swing(cmd: np.ndarray, eps: float) -> int:
 
 
 @njit(cache=True)
+def _take_offset(ph: np.ndarray) -> tuple:
+    """The pending step offset (x, y), used up (capture-point stepping, module doc item 1)."""
+    ox, oy = ph[P_OFF], ph[P_OFF + 1]
+    ph[P_OFF] = 0.0
+    ph[P_OFF + 1] = 0.0
+    return ox, oy
+
+
+@njit(cache=True)
 def _commit_step(ph: np.ndarray, side: int, cmd: np.ndarray, par: np.ndarray, tgt: np.ndarray) -> None:
     """Commit the next step of foot ``side`` from the command (module doc, item 1): its target, period and
     whether it closes the walk, into P_NTGT, P_NNS, P_NCLOSE."""
@@ -257,9 +266,8 @@ def _commit_step(ph: np.ndarray, side: int, cmd: np.ndarray, par: np.ndarray, tg
     if close:  # a closing step lands beside the stance foot: no offset
         _plan_step(ph, side, step, par, ns, tgt)
     else:  # the step offset is used up by this commit
-        _plan_step(ph, side, step, par, ns, tgt, ph[P_OFF], ph[P_OFF + 1])
-        ph[P_OFF] = 0.0
-        ph[P_OFF + 1] = 0.0
+        ox, oy = _take_offset(ph)
+        _plan_step(ph, side, step, par, ns, tgt, ox, oy)
     ph[P_NTGT], ph[P_NTGT + 1], ph[P_NTGT + 2] = tgt[0], tgt[1], tgt[2]
     ph[P_NCLOSE] = 1.0 if close else 0.0
     ph[P_NNS] = ns
@@ -290,10 +298,9 @@ def _advance_phase(ph: np.ndarray, cmd: np.ndarray, par: np.ndarray, tgt: np.nda
             return
         if ph[P_NCLOSE] < 0.5 and (ph[P_OFF] != 0.0 or ph[P_OFF + 1] != 0.0):
             # capture-point stepping: the step about to swing is re-planned with the latest offset
-            _plan_step(ph, side, ph[P_PREV : P_PREV + 3], par, ph[P_NNS], tgt, ph[P_OFF], ph[P_OFF + 1])
+            ox, oy = _take_offset(ph)
+            _plan_step(ph, side, ph[P_PREV : P_PREV + 3], par, ph[P_NNS], tgt, ox, oy)
             ph[P_NTGT], ph[P_NTGT + 1], ph[P_NTGT + 2] = tgt[0], tgt[1], tgt[2]
-            ph[P_OFF] = 0.0
-            ph[P_OFF + 1] = 0.0
         for c in range(3):
             ph[P_TGT + c] = ph[P_NTGT + c]
         ph[P_CLOSE] = ph[P_NCLOSE]
