@@ -359,25 +359,9 @@ class MujocoBatchSimulator:
         self.reset_robot(k, q, v)
         return q
 
-    def push(
-        self,
-        body: str | int,
-        force: Array,
-        torque: Array = (0.0, 0.0, 0.0),
-        duration: float = 0.1,
-        robots: slice | NDArray | None = None,
-    ) -> None:
-        """Apply a world-frame force (and torque) at a link's COG for ``duration`` seconds (``xfrc_applied``)."""
-        b = self.model.body_id(body) if isinstance(body, str) else int(body)
-        w = np.concatenate([np.asarray(force, dtype=float), np.asarray(torque, dtype=float)])
-        if w.shape != (6,) or not np.all(np.isfinite(w)):
-            raise ValueError("push: force and torque must be 3 finite numbers each")
-        if not duration > 0:
-            raise ValueError(f"push: duration must be > 0, got {duration!r}")
-        sel = slice(None) if robots is None else robots
-        self.push_wrench[sel] = 0.0
-        self.push_wrench[sel, b] = w
-        self.push_time[sel] = duration
+    # the same bookkeeping as ours (a world-frame wrench per body, held for its duration); the substeps put it
+    # on ``xfrc_applied`` while ``push_time`` lasts
+    push = dyn.BatchSimulator.push
 
     # -- stepping --------------------------------------------------------------------------------------
     def _joint_sequence(self, x: Array | None, name: str, n_substeps: int, held: Array) -> Array:
