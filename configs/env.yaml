@@ -48,6 +48,11 @@ reward:                        # weights; each term is in info["reward_<name>"]
   energy: 0.01                 # -Σ|τ θ̇| dt per step (J)
   velocity: 1.0                # v1: exp(-|v - v_cmd|² / σ_velocity²), COG velocity in the heading frame
   yaw_rate: 0.5                # v1: exp(-(ω_z - ω_cmd)² / σ_yaw_rate²)
+  velocity_mean: 0.0           # v1: exp(-|v̄ - v̄_cmd|² / σ²), means over the last reward_window s (a stride)
+  yaw_rate_mean: 0.0           # v1: exp(-(ω̄_z - ω̄_cmd)² / σ²), the same window
+  action_rate: 0.0             # v1: -mean((a_t - a_{t-1})²) over the joints
+  joint_limits: 0.0            # v1: -Σ joint angle beyond the URDF limits (rad)
+  foot_slip: 0.0               # v1: -Σ horizontal speed (m/s) of the soles carrying > 10 % m g
 reward_scales:                 # σ of the tracking terms
   zmp: 0.05                    # m
   com: 0.05                    # m
@@ -55,6 +60,9 @@ reward_scales:                 # σ of the tracking terms
   feet: 0.05                   # m
   velocity: 0.25               # m/s (v1)
   yaw_rate: 0.3                # rad/s (v1)
+  velocity_mean: 0.1           # m/s (v1)
+  yaw_rate_mean: 0.2           # rad/s (v1)
+reward_window: 1.7             # s: the window of velocity_mean and yaw_rate_mean (agents.eval_v1's, about a stride)
 disturbances:                  # horizontal pushes on the pelvis (evaluation, robust training)
   push_impulse: [0.0, 0.0]     # N·s, drawn per push; [0, 0]: no pushes
   push_interval: [2.0, 4.0]    # s between pushes (the first comes one draw after the reset)

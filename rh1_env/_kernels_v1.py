@@ -4,6 +4,12 @@ Reads the simulator's flat states and measurements (``dynamics.simulator.MEAS_*`
 reference rings of :class:`rh1_env.gait.online.OnlineGait` at each robot's sample; writes the
 observation rows (``rh1_env.command_core.OBS_LAYOUT_V1``), the weighted reward terms
 (``REWARD_TERMS_V1`` order) and the measured velocity (heading frame).
+
+The stride-mean terms compare the means over the last W control steps (``reward_window`` s, 1.7 by
+default: ``agents.eval_v1``'s window, about a stride) of the measured (vx, vy, ω_z) and of the command,
+kept as running sums over a ring of the last W values: they reward what the evaluation measures, the
+mean velocity over a stride, not the foot-to-foot sway within it. A window is updated once per control
+step (``steps[i]`` advanced), so evaluating again after an autoreset changes nothing.
 """
 
 from __future__ import annotations
@@ -47,6 +53,15 @@ def observe_reward_v1_kernel(
     non_foot,
     use_non_foot,
     diverged,
+    actions,
+    prev_actions,
+    q_lower,
+    q_upper,
+    steps,
+    last_update,
+    ring,
+    sums,
+    prev_sole,
     obs,
     terms,
     reward,
@@ -55,7 +70,9 @@ def observe_reward_v1_kernel(
     tilt,
     velocity,
 ):
-    """One row of obs, terms and measured (vx, vy, ωz) per robot (module doc); updates prev_com."""
+    """One row of obs, terms and measured (vx, vy, ωz) per robot (module doc); updates prev_com, the window
+    ``ring`` (N, W, 6: measured vx, vy, ω_z, then the command), its running ``sums`` (N, 6) and
+    ``prev_sole`` (N, 2, 2)."""
     N = states.shape[0]
     nj = nq - 7
     feet = 7
@@ -134,7 +151,51 @@ def observe_reward_v1_kernel(
         ew = (wz - cmd[i, 2]) ** 2
         t[8] = weights[8] * math.exp(-ev / scales[4] ** 2)
         t[9] = weights[9] * math.exp(-ew / scales[5] ** 2)
-        reward[i] = acc + t[8] + t[9]
+        # stride means (module doc): the last W control steps of the measured velocity and of the command
+        W = ring.shape[1]
+        sm = sums[i]
+        if steps[i] > 0 and steps[i] != last_update[i]:
+            slot_w = (steps[i] - 1) % W
+            rw = ring[i, slot_w]
+            for a in range(6):
+                x = (mvx, mvy, wz, cmd[i, 0], cmd[i, 1], cmd[i, 2])[a]
+                sm[a] += x - rw[a]
+                rw[a] = x
+            last_update[i] = steps[i]
+        nw = min(steps[i], W)
+        if nw > 0:
+            evm = ((sm[0] - sm[3]) ** 2 + (sm[1] - sm[4]) ** 2) / (nw * nw)
+            ewm = (sm[2] - sm[5]) ** 2 / (nw * nw)
+            t[10] = weights[10] * math.exp(-evm / scales[6] ** 2)
+            t[11] = weights[11] * math.exp(-ewm / scales[7] ** 2)
+        else:
+            t[10] = 0.0
+            t[11] = 0.0
+        # action rate: mean over the joints of (a_t − a_{t−1})² (legged_gym's action_rate)
+        da = 0.0
+        for j in range(nj):
+            da += (actions[i, j] - prev_actions[i, j]) ** 2
+        t[12] = -weights[12] * da / nj
+        # joint angles beyond the URDF limits, summed (rad): the stops are a spring, not a hard wall
+        ex = 0.0
+        for j in range(nj):
+            qj = st[7 + j]
+            if qj > q_upper[j]:
+                ex += qj - q_upper[j]
+            elif qj < q_lower[j]:
+                ex += q_lower[j] - qj
+        t[13] = -weights[13] * ex
+        # foot slip: horizontal speed (m/s) of each sole over the control period while it carries > 10 % m g
+        sl = 0.0
+        for f in range(2):
+            sx = m[soles + 4 * f]
+            sy = m[soles + 4 * f + 1]
+            if m[7 + 3 * f + 2] > 0.1 * mg:
+                sl += math.sqrt((sx - prev_sole[i, f, 0]) ** 2 + (sy - prev_sole[i, f, 1]) ** 2) / control_dt
+            prev_sole[i, f, 0] = sx
+            prev_sole[i, f, 1] = sy
+        t[14] = -weights[14] * sl
+        reward[i] = acc + t[8] + t[9] + t[10] + t[11] + t[12] + t[13] + t[14]
         terminated[i] = done
         fallen[i] = fl
         tilt[i] = ti

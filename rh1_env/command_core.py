@@ -15,6 +15,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from dynamics.simulator import MEAS_FEET
+
 from ._kernels_v1 import observe_reward_v1_kernel
 from .core import COMMAND_AXES, REWARD_TERMS_V1, SCALED_TERMS, EnvConfig, EnvConfigError, WalkCore, leg_mask
 from .gait import GaitParams
@@ -110,6 +112,13 @@ class CommandCore:
         self._rows = np.arange(N)
         self.footsteps_in_info = True
         self._cp_com = np.zeros((N, 2))  # the COG at the last control step (capture-point stepping)
+        self._action = np.zeros((N, self.nj))  # the clipped action of this control step, and the one before
+        self._prev_action = np.zeros((N, self.nj))
+        W = max(1, round(cfg.reward_window / self.control_dt))  # the stride-mean window (control steps)
+        self._ring = np.zeros((N, W, 6))  # its last W measured (vx, vy, ωz) and commands
+        self._sums = np.zeros((N, 6))  # their running sums
+        self._last_update = np.zeros(N, dtype=np.int64)  # the step at which a robot's window last moved
+        self._prev_sole = np.zeros((N, 2, 2))  # sole (x, y) at the last control step (foot_slip)
         self._omega = math.sqrt(float(np.linalg.norm(m.gravity)) / p.com_height)
 
     # -- commands -----------------------------------------------------------------------------------------
@@ -216,6 +225,13 @@ class CommandCore:
         self._update_soonest()
         self.prev_com[i] = self.sim.com()[i]
         self._cp_com[i] = self.prev_com[i, :2]
+        self._action[i] = 0.0
+        self._prev_action[i] = 0.0
+        self._ring[i] = 0.0
+        self._sums[i] = 0.0
+        self._last_update[i] = 0
+        soles = MEAS_FEET + 3 * 2
+        self._prev_sole[i] = self.sim.measurements[i, soles : soles + 8].reshape(2, 4)[:, :2]
         lo, hi = cfg.push_interval
         self._next_push[i] = self._push_rng[i].uniform(lo, hi) if cfg.push_impulse[1] > 0 else np.inf
         self.pushes[i] = 0
@@ -234,6 +250,8 @@ class CommandCore:
         if cfg.capture_point_gain > 0.0:
             self._capture_point_offsets()
         a = np.clip(actions, -1.0, 1.0)
+        self._prev_action[:] = self._action
+        self._action[:] = a
         k = self.sample_index()[None, :] + np.arange(self.chunks)[:, None]  # (chunks, N)
         slots = k % RING
         rows = self._rows[None, :]
@@ -316,6 +334,15 @@ class CommandCore:
             self.sim.non_foot_contact(),
             cfg.terminate_on_non_foot_contact,
             diverged,
+            self._action,
+            self._prev_action,
+            self.model.q_lower,
+            self.model.q_upper,
+            self.steps,
+            self._last_update,
+            self._ring,
+            self._sums,
+            self._prev_sole,
             self._obs,
             self._terms,
             self._reward,

@@ -51,6 +51,15 @@ v0's eight terms (``Rh1Walk-v0``'s table), tracking the online reference, plus
 |---|---|---|
 | velocity | 1.0 | exp(−‖v − v_cmd‖² / 0.25²), v the COG velocity over the step in the pelvis heading frame |
 | yaw_rate | 0.5 | exp(−(ω_z − ω_cmd)² / 0.3²), ω_z the pelvis yaw rate |
+| velocity_mean | 0 | exp(−‖v̄ − v̄_cmd‖² / 0.1²), means over the last ``reward_window`` (1.7 s, about a stride) |
+| yaw_rate_mean | 0 | exp(−(ω̄_z − ω̄_cmd)² / 0.2²), the same window |
+| action_rate | 0 | −mean over the joints of (a_t − a_{t−1})² (the clipped actions) |
+| joint_limits | 0 | −Σ of the joint angles beyond the URDF limits (rad) |
+| foot_slip | 0 | −Σ horizontal speed (m/s) over the step of each sole carrying more than 10 % of m g |
+
+The last five are off by default; ``configs/rsl_rl/scratch_smooth.yaml`` turns them on. The stride means
+reward what ``agents.eval_v1`` measures (the window's mean velocity) rather than the foot-to-foot sway
+within a stride; the regularisers are legged_gym's and humanoid-gym's against a stamping gait.
 
 Each weighted term is in ``info["reward_<term>"]``; ``info["command"]`` and ``info["velocity"]``
 hold the command and the measured (vx, vy, ωz), ``info["zmp_ref"]``, ``info["com_ref"]`` the reference now.
@@ -87,7 +96,8 @@ plus ``command_ranges``, ``command_zero_probability``, ``command_interval``, ``s
 velocity: reference state initialisation; default [0, 0], standing) and ``capture_point_gain``,
 ``capture_point_deadband``, ``capture_point_max`` (capture-point stepping: each step, at its commit and
 again at its lift-off, moves by gain × (|Δξ| − deadband) along Δξ, the measured capture point
-c + ċ/ω less the reference's; default gain 0, off); the ``gait`` ranges of v0 are not
+c + ċ/ω less the reference's; default gain 0, off) and ``reward_window`` (s, the window of the stride-mean
+rewards); the ``gait`` ranges of v0 are not
 used. ``render_mode="rerun"`` logs every step (the command and the
 measured velocity in ``plots/velocity``).
 
@@ -96,7 +106,9 @@ measured velocity in ``plots/velocity``).
 * v1: velocity commands, online references, 20 s episodes, observation with the command (105 numbers),
   velocity and yaw-rate rewards. Before any release (0.1.0) its footsteps moved from being committed
   at lift-off to the landing before (references differ after a command change); ``action_mode`` pose
-  ``reference_init`` and ``capture_point`` were added with defaults that change nothing.
+  ``reference_init`` and ``capture_point`` were added with defaults that change nothing; so were the
+  reward terms velocity_mean, yaw_rate_mean, action_rate, joint_limits and foot_slip (weight 0) and
+  ``reward_window``.
 * v0: one precomputed 8-step gait per episode (``rh1_env.walk_env``).
 """
 

@@ -35,9 +35,21 @@ ENV_YAML = CONFIG_DIR / "env.yaml"
 
 ACTION_MODES = ("residual", "absolute", "pose", "torque")
 REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
-REWARD_TERMS_V1 = (*REWARD_TERMS, "velocity", "yaw_rate")  # Rh1Walk-v1 adds the velocity-tracking terms
+# Rh1Walk-v1 adds the velocity-tracking terms, per step and over the stride (moving averages), and the
+# regularisers of a learned gait: action rate, joint angles beyond their limits, sliding loaded soles
+REWARD_TERMS_V1 = (
+    *REWARD_TERMS,
+    "velocity",
+    "yaw_rate",
+    "velocity_mean",
+    "yaw_rate_mean",
+    "action_rate",
+    "joint_limits",
+    "foot_slip",
+)
 COMMAND_AXES = ("vx", "vy", "wz")
-SCALED_TERMS = ("zmp", "com", "joints", "feet", "velocity", "yaw_rate")  # the exp-kernel terms, with a σ each
+# the exp-kernel terms, with a σ each
+SCALED_TERMS = ("zmp", "com", "joints", "feet", "velocity", "yaw_rate", "velocity_mean", "yaw_rate_mean")
 LOOKAHEAD = (0.0, 0.1, 0.2, 0.4)  # s: reference COG and ZMP now and ahead in the observation
 
 
@@ -115,12 +127,18 @@ class EnvConfig:
             "energy": 0.01,
             "velocity": 1.0,
             "yaw_rate": 0.5,
+            "velocity_mean": 0.0,
+            "yaw_rate_mean": 0.0,
+            "action_rate": 0.0,
+            "joint_limits": 0.0,
+            "foot_slip": 0.0,
         }
     )
     reward_scales: dict = field(
         default_factory=lambda: {"zmp": 0.05, "com": 0.05, "joints": 0.5, "feet": 0.05, "velocity": 0.25,
-                                 "yaw_rate": 0.3}
+                                 "yaw_rate": 0.3, "velocity_mean": 0.1, "yaw_rate_mean": 0.2}
     )
+    reward_window: float = 1.7  # s, the window of velocity_mean and yaw_rate_mean (about a stride)
     # Rh1Walk-v1: velocity commands (heading frame) drawn from these ranges, redrawn every command_interval s
     command_ranges: dict = field(default_factory=lambda: {"vx": (-0.1, 0.3), "vy": (-0.1, 0.1), "wz": (-0.4, 0.4)})
     command_zero_probability: float = 0.1
@@ -282,6 +300,7 @@ class EnvConfig:
         out["capture_point_gain"] = _num(c.capture_point_gain, "capture_point.gain", 0.0, 2.0)
         out["capture_point_deadband"] = _num(c.capture_point_deadband, "capture_point.deadband", 0.0, 1.0)
         out["capture_point_max"] = _num(c.capture_point_max, "capture_point.max", 0.0, 1.0)
+        out["reward_window"] = _num(c.reward_window, "reward_window", 0.0, 100.0, strict=True)
         out["reference_init"] = _range(c.reference_init, "reference_init")
         if not 0.0 <= out["reference_init"][0] <= out["reference_init"][1] <= 20.0:
             raise EnvConfigError(f"reference_init must be a range within [0, 20] s, got {list(c.reference_init)}")

@@ -1,0 +1,99 @@
+"""Rh1Walk-v1's stride-mean and regularising reward terms against their definitions, recomputed here in
+numpy from what the env reports (``info["velocity"]``, ``info["command"]``, the simulator's joint angles,
+sole poses and foot forces): velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dynamics.simulator import MEAS_FEET
+from rh1_env.command_env import Rh1WalkV1VectorEnv
+from rh1_env.core import EnvConfig, EnvConfigError
+
+WEIGHTS = {"velocity_mean": 2.0, "yaw_rate_mean": 1.0, "action_rate": 0.5, "joint_limits": 2.0, "foot_slip": 0.3}
+SCALES = {"velocity_mean": 0.1, "yaw_rate_mean": 0.2}
+
+
+def _rollout(steps: int, window: float = 0.4, actions=None):
+    """Two robots given a command, standing in pose mode under small random actions, the elbows driven
+    0.5 rad into their stops; per step: info, the clipped actions, q, the measurements, the reward."""
+    env = Rh1WalkV1VectorEnv(
+        2,
+        parallel=False,
+        reward_weights=WEIGHTS,
+        reward_scales=SCALES,
+        reward_window=window,
+        action_mode="pose",
+        residual_scale=0.5,
+        feedforward=False,
+    )
+    env.reset(seed=[3, 4], options={"command": [0.2, 0.05, 0.3]})
+    rng = np.random.default_rng(0)
+    out = []
+    for k in range(steps):
+        a = rng.uniform(-0.2, 0.2, (2, 21)) if actions is None else actions(k)
+        a[:, [3, 7]] = 1.5  # elbows: target 0.5 rad beyond their upper limit (clipped to a = 1)
+        _, r, term, _, info = env.step(a)
+        assert not term.any()
+        out.append((info, np.clip(a, -1, 1), env.core.sim.q[:, 7:].copy(), env.core.sim.measurements.copy(), r))
+    return env, out
+
+
+def test_stride_means_are_the_window_means_of_velocity_and_command() -> None:
+    env, out = _rollout(40, window=0.4)  # W = 20 control steps
+    W = 20
+    v = np.array([o[0]["velocity"] for o in out])  # (T, N, 3)
+    c = np.array([o[0]["command"] for o in out])
+    for t in (5, 19, 20, 33, 39):
+        lo = max(0, t + 1 - W)
+        dv = v[lo : t + 1].mean(0) - c[lo : t + 1].mean(0)
+        want_v = 2.0 * np.exp(-(dv[:, 0] ** 2 + dv[:, 1] ** 2) / 0.1**2)
+        want_w = 1.0 * np.exp(-(dv[:, 2] ** 2) / 0.2**2)
+        np.testing.assert_allclose(out[t][0]["reward_velocity_mean"], want_v, rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(out[t][0]["reward_yaw_rate_mean"], want_w, rtol=1e-9, atol=1e-12)
+    # a second evaluation of the same step (the SameStep autoreset does one) leaves the window as it was
+    before = out[-1][0]["reward_velocity_mean"]
+    _, _, _, _, info = env.core.evaluate()
+    np.testing.assert_array_equal(info["reward_velocity_mean"], before)
+
+
+def test_action_rate_joint_limits_and_foot_slip_against_numpy() -> None:
+    env, out = _rollout(30)
+    m = env.core.model
+    mg = env.core.mg
+    soles = MEAS_FEET + 3 * 2
+    hit_limits = hit_slip = False
+    for t in range(1, 30):
+        info, a, q, meas, _ = out[t]
+        a_prev, meas_prev = out[t - 1][1], out[t - 1][3]
+        np.testing.assert_allclose(info["reward_action_rate"], -0.5 * np.mean((a - a_prev) ** 2, axis=1), rtol=1e-12)
+        excess = np.maximum(q - m.q_upper, 0) + np.maximum(m.q_lower - q, 0)
+        np.testing.assert_allclose(info["reward_joint_limits"], -2.0 * excess.sum(1), rtol=1e-12, atol=1e-15)
+        slip = np.zeros(2)
+        for f in range(2):
+            loaded = meas[:, MEAS_FEET + 3 * f + 2] > 0.1 * mg
+            d = meas[:, soles + 4 * f : soles + 4 * f + 2] - meas_prev[:, soles + 4 * f : soles + 4 * f + 2]
+            slip += loaded * np.linalg.norm(d, axis=1) / env.core.control_dt
+        np.testing.assert_allclose(info["reward_foot_slip"], -0.3 * slip, rtol=1e-9, atol=1e-15)
+        hit_limits |= bool(excess.sum() > 0)
+        hit_slip |= bool(slip.sum() > 1e-4)
+    assert hit_limits and hit_slip  # the checks saw non-zero values
+
+
+def test_reward_is_the_sum_of_its_terms_and_new_terms_default_off() -> None:
+    _, out = _rollout(10)
+    for info, _, _, _, r in out:
+        np.testing.assert_allclose(r, sum(v for k, v in info.items() if k.startswith("reward_")), rtol=1e-12)
+    cfg = EnvConfig.from_yaml_and_kwargs()
+    assert all(cfg.reward_weights[k] == 0.0 for k in WEIGHTS)
+    env = Rh1WalkV1VectorEnv(1, parallel=False)
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.ones((1, 21)))
+    assert all(info[f"reward_{k}"][0] == 0.0 for k in WEIGHTS)
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, "x"])
+def test_bad_reward_window_names_the_field(bad) -> None:
+    with pytest.raises(EnvConfigError, match="reward_window"):
+        EnvConfig.from_yaml_and_kwargs(reward_window=bad)
