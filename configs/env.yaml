@@ -69,5 +69,7 @@ disturbances:                  # horizontal pushes on the pelvis (evaluation, ro
   push_duration: 0.1           # s over which the push force acts
 termination:
   min_pelvis_height: 0.45      # m
+  max_com_error: 0.0           # v1: m; end the episode when the COG is this far from the reference's (0: off).
+                               #   Early termination on tracking (DeepMimic), for training: not a fall
   max_tilt: 0.8                # rad between the pelvis z axis and the vertical
   non_foot_contact: true       # a link other than the feet on the floor ends the episode

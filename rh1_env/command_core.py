@@ -351,6 +351,9 @@ class CommandCore:
             self._tilt,
             self.velocity,
         )
+        if cfg.max_com_error > 0.0:  # early termination on tracking (DeepMimic): the COG strayed from the reference
+            d = self.sim.com()[:, :2] - R["com"][self._rows, slot, :2]
+            self._terminated |= (d[:, 0] ** 2 + d[:, 1] ** 2) > cfg.max_com_error**2
         q = self.sim.q
         rows = self._rows
         if single:  # one robot's info as plain numbers and vectors (the single env), without batch copies

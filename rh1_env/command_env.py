@@ -75,7 +75,9 @@ scripted controller falls in 12 % of episodes).
 ## Episode end
 
 *terminated*: as v0 (pelvis below 0.45 m, tilt over 0.8 rad, a non-foot link on the floor, or
-divergence). *truncated*: the registered ``max_episode_steps`` (1000 = 20 s).
+divergence), and, with ``max_com_error`` > 0 (default 0, off; a training device, DeepMimic's early
+termination on tracking), when the COG strays that far (m, horizontally) from the reference's; that is
+not a fall (``info["fallen"]`` stays false). *truncated*: the registered ``max_episode_steps`` (1000 = 20 s).
 
 ## Commands
 
@@ -107,8 +109,8 @@ measured velocity in ``plots/velocity``).
   velocity and yaw-rate rewards. Before any release (0.1.0) its footsteps moved from being committed
   at lift-off to the landing before (references differ after a command change); ``action_mode`` pose
   ``reference_init`` and ``capture_point`` were added with defaults that change nothing; so were the
-  reward terms velocity_mean, yaw_rate_mean, action_rate, joint_limits and foot_slip (weight 0) and
-  ``reward_window``.
+  reward terms velocity_mean, yaw_rate_mean, action_rate, joint_limits and foot_slip (weight 0),
+  ``reward_window`` and ``max_com_error`` (0).
 * v0: one precomputed 8-step gait per episode (``rh1_env.walk_env``).
 """
 

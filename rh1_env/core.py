@@ -149,6 +149,7 @@ class EnvConfig:
     capture_point_deadband: float = 0.03  # m
     capture_point_max: float = 0.15  # m, the largest step offset
     min_pelvis_height: float = 0.45
+    max_com_error: float = 0.0  # v1: end the episode when the COG strays this far (m) from the reference's; 0: off
     max_tilt: float = 0.8
     terminate_on_non_foot_contact: bool = True
     push_impulse: tuple = (0.0, 0.0)  # N·s, horizontal pushes on the pelvis; (0, 0): none
@@ -234,6 +235,7 @@ class EnvConfig:
             "kd_upper",
             "reset_noise_scale",
             "min_pelvis_height",
+            "max_com_error",
             "max_tilt",
         ):
             out[name] = _num(getattr(c, name), name, 0.0)

@@ -97,3 +97,20 @@ def test_reward_is_the_sum_of_its_terms_and_new_terms_default_off() -> None:
 def test_bad_reward_window_names_the_field(bad) -> None:
     with pytest.raises(EnvConfigError, match="reward_window"):
         EnvConfig.from_yaml_and_kwargs(reward_window=bad)
+
+
+def test_early_termination_on_com_error_matches_the_distance_to_the_reference() -> None:
+    """``max_com_error``: terminated exactly when the horizontal COG distance to the reference's exceeds it."""
+    for bound in (0.002, 0.05):
+        env = Rh1WalkV1VectorEnv(2, parallel=False, max_com_error=bound, max_episode_steps=None)
+        env.reset(seed=[7, 8], options={"command": [0.2, 0.0, 0.0]})
+        seen = False
+        for _ in range(60):
+            _, _, term, _, info = env.step(np.zeros((2, 21)))
+            d = np.linalg.norm(env.core.sim.com()[:, :2] - info["com_ref"][:, :2], axis=1)
+            np.testing.assert_array_equal(term, (d > bound) | info["fallen"])
+            assert not info["fallen"].any()
+            seen |= bool(term.any())
+            if term.any():
+                break
+        assert seen == (bound < 0.01)  # the zero action stays within 5 cm for 1.2 s, not within 2 mm
