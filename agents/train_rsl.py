@@ -374,7 +374,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 def run_from_args(args: argparse.Namespace) -> int:
     run = train(args.config, args.name, args.out, args.iterations, args.seed, args.resume, not args.no_progress)
     print(f"run: {run}  ({(run / 'train_time.txt').read_text().strip()})")
-    print(f"evaluate it:  rh1 eval --rsl {run / 'final_model.pt'}")
+    print(f"evaluate it:  rh1 eval --policy {run / 'final_model.pt'}")
     return 0
 
 
