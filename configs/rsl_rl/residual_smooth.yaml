@@ -2,6 +2,9 @@
 # ends when the COG strays 10 cm from the reference's, so that no weighting lets the policy walk a gait of
 # its own, which the shipped residual does, 229 mm RMS from the reference COG), the stride-mean velocity
 # reward and the action-rate penalty of configs/rsl_rl/scratch_smooth.yaml. 30 min budget.
+# Result: worse, not shipped (docs/baselines.md): 30.0 min, 13.4M steps (7,471 steps/s); episodes still ended at
+# ~500 steps by the 10 cm bound after 30 min; played once on seeds 11000-11199 without the bound it fell in
+# 68.5 % of the commanded episodes (rsl_residual.pt: 17.5 %). Curve: docs/curves/rsl_residual_smooth.csv.
 seed: 0
 n_envs: 64
 max_iterations: 20000
