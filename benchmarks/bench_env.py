@@ -39,26 +39,15 @@ def run_single(env: gym.Env, seconds: float, zero: bool = False) -> float:
     return n / (time.perf_counter() - t0)
 
 
-def run_vector(env, seconds: float) -> float:
+def run_vector(env, seconds: float, zero: bool = False) -> float:
+    """Vector env steps per second, random actions (or the zero action: walking the references)."""
     env.reset(seed=0)
     rng = np.random.default_rng(0)
     shape = env.action_space.shape
     n = 0
     t0 = time.perf_counter()
     while time.perf_counter() - t0 < seconds:
-        env.step(rng.uniform(-1.0, 1.0, shape))  # vector envs reset themselves
-        n += 1
-    return n * env.num_envs / (time.perf_counter() - t0)
-
-
-def run_vector_zero(env, seconds: float) -> float:
-    """Native vector env steps per second, zero action (walking the references: no falls, no resets)."""
-    env.reset(seed=0)
-    a = np.zeros(env.action_space.shape)
-    n = 0
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
-        env.step(a)
+        env.step(np.zeros(shape) if zero else rng.uniform(-1.0, 1.0, shape))  # vector envs reset themselves
         n += 1
     return n * env.num_envs / (time.perf_counter() - t0)
 
@@ -118,15 +107,13 @@ def main() -> None:
         run_single(mj1, 0.5)
         mj_single = run_single(mj1, T, zero=True)
         rows.append(("Rh1Walk-v1 on MuJoCo, single, zero action", mj_single, mj_single * rh1_dt))
-        ours64 = gym.make_vec("Rh1Walk-v1", num_envs=64, vectorization_mode="vector_entry_point")
-        run_vector_zero(ours64, 0.5)
-        o64 = run_vector_zero(ours64, T)
-        rows.append(("Rh1Walk-v1 (ours), native × 64, zero action", o64, o64 * rh1_dt))
-        mj64 = gym.make_vec("Rh1Walk-v1", num_envs=64, vectorization_mode="vector_entry_point", backend="mujoco")
-        run_vector_zero(mj64, 0.5)
-        m64 = run_vector_zero(mj64, T)
-        rows.append(("Rh1Walk-v1 on MuJoCo, native × 64, zero action", m64, m64 * rh1_dt))
-        mj = (mj_single, m64, o64)
+        x64 = {}
+        for backend, name in (("ours", "Rh1Walk-v1 (ours)"), ("mujoco", "Rh1Walk-v1 on MuJoCo")):
+            venv = gym.make_vec("Rh1Walk-v1", num_envs=64, vectorization_mode="vector_entry_point", backend=backend)
+            run_vector(venv, 0.5, zero=True)
+            x64[backend] = run_vector(venv, T, zero=True)
+            rows.append((f"{name}, native × 64, zero action", x64[backend], x64[backend] * rh1_dt))
+        mj = (mj_single, x64["mujoco"], x64["ours"])
 
     print(f"{os.cpu_count()} cores; {T:g} s per measurement; random actions unless stated")
     print(f"{'environment':<44}{'steps/s':>12}{'sim s / wall s':>16}")

@@ -190,7 +190,7 @@ def observe_reward_v1_kernel(
         for f in range(2):
             sx = m[soles + 4 * f]
             sy = m[soles + 4 * f + 1]
-            if m[7 + 3 * f + 2] > 0.1 * mg:
+            if m[feet + 3 * f + 2] > 0.1 * mg:
                 sl += math.sqrt((sx - prev_sole[i, f, 0]) ** 2 + (sy - prev_sole[i, f, 1]) ** 2) / control_dt
             prev_sole[i, f, 0] = sx
             prev_sole[i, f, 1] = sy

@@ -15,8 +15,6 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from dynamics.simulator import MEAS_FEET
-
 from ._kernels_v1 import observe_reward_v1_kernel
 from .core import COMMAND_AXES, REWARD_TERMS_V1, SCALED_TERMS, EnvConfig, EnvConfigError, WalkCore, leg_mask
 from .gait import GaitParams
@@ -230,8 +228,7 @@ class CommandCore:
         self._ring[i] = 0.0
         self._sums[i] = 0.0
         self._last_update[i] = 0
-        soles = MEAS_FEET + 3 * 2
-        self._prev_sole[i] = self.sim.measurements[i, soles : soles + 8].reshape(2, 4)[:, :2]
+        self._prev_sole[i] = self.sim.sole_poses()[i, :, :2]
         lo, hi = cfg.push_interval
         self._next_push[i] = self._push_rng[i].uniform(lo, hi) if cfg.push_impulse[1] > 0 else np.inf
         self.pushes[i] = 0
