@@ -12,11 +12,15 @@ cluster-wide env registry (``ray.tune.register_env``, as ``ENV_NAME``), not by a
 env runner unpickles the creator by reference and imports ``rh1_env`` where it runs.
 
 Where RLlib's time goes per env step, and the defaults that amortise it (``docs/scaling.md`` has what the
-profiles showed): the physics is one compiled call for all robots of a runner, but RLlib then handles every
-robot in Python: the episode bookkeeping (``SingleAgentEpisode.add_env_step``), the env-to-module and
-module-to-env connectors and Gymnasium's ``DictInfoToList``, which turns the env's info dict of arrays into
-one dict per robot. So
+profiles showed): the physics is one compiled call for all robots of a runner, but RLlib's own env runner
+(``SingleAgentEnvRunner``) then handles every robot in Python: the episode bookkeeping
+(``SingleAgentEpisode.add_env_step``), the env-to-module and module-to-env connectors and Gymnasium's
+``DictInfoToList``, which turns the env's info dict of arrays into one dict per robot. So
 
+- the env runners are :class:`agents.rllib_runner.NativeEnvRunner` (``sampler: native``, the default;
+  ``sampler: rllib`` is RLlib's runner): RLlib's runner with an array sampler, one batched forward pass and
+  one env call per control step, the episode chunks built from arrays at the end of the fragment, robots
+  reset in the step that ends their episode (``autoreset_mode="SameStep"``);
 - the env's info is dropped (:class:`LeanInfo`): Rh1Walk-v1 reports 20 per-robot terms per step, none of
   which PPO reads; falls are counted from ``terminated`` instead;
 - many robots per runner (64): the module's forward pass and the env call are per runner, not per robot;
@@ -27,10 +31,10 @@ one dict per robot. So
 - no observation filter connector (``MeanStdFilter`` adds a per-robot pass per step): the policy sees the
   raw observation.
 
-The YAML (``configs/rllib/ppo.yaml`` documents every field): run fields (``RUN_KEYS``), ``env`` (Rh1Walk-v1
-keyword arguments, checked by the env's own ``EnvConfig``), ``ppo`` (``PPO_KEYS``: PPOConfig.training
-fields) and ``model`` (``MODEL_KEYS``: RLlib ``DefaultModelConfig`` fields, and ``init_std``, the policy's
-initial action std: :func:`set_initial_std`). A wrong field raises
+The YAML (``configs/rllib/ppo.yaml`` documents every field): run fields (``RUN_KEYS``, ``sampler`` among
+them), ``env`` (Rh1Walk-v1 keyword arguments, checked by the env's own ``EnvConfig``), ``ppo``
+(``PPO_KEYS``: PPOConfig.training fields) and ``model`` (``MODEL_KEYS``: RLlib ``DefaultModelConfig`` fields,
+and ``init_std``, the policy's initial action std: :func:`set_initial_std`). A wrong field raises
 ``ValueError`` naming it, before Ray starts.
 
 Everything goes to ``runs/<name>/`` (default ``rllib_<config name>``): ``config.yaml`` as used,
@@ -72,7 +76,9 @@ RUN_KEYS = {
     "checkpoint_interval": 50,
     "torch_threads": 2,
     "max_episode_length": 1000,
+    "sampler": "native",
 }
+SAMPLERS = ("native", "rllib")  # agents.rllib_runner.NativeEnvRunner, or RLlib's SingleAgentEnvRunner
 PPO_KEYS = {
     "num_epochs": 5,
     "num_minibatches": 4,
@@ -110,8 +116,10 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         raise ValueError(f"{where}: unknown field(s) {sorted(unknown)}; known: {sorted(known)}")
     out: dict[str, Any] = {**copy.deepcopy(RUN_KEYS), **cfg}
     minimum = {"seed": 0, "num_env_runners": 0, "num_learners": 0}
+    if out["sampler"] not in SAMPLERS:
+        raise ValueError(f"{where}: sampler must be one of {list(SAMPLERS)}, got {out['sampler']!r}")
     for key in RUN_KEYS:
-        if key == "max_minutes":
+        if key in ("max_minutes", "sampler"):
             continue
         v = out[key]
         lo = minimum.get(key, 1)
@@ -191,7 +199,9 @@ def _lean_info_class():
             return obs, {}
 
         def step(self, actions):
-            obs, rew, term, trunc, _ = self.env.step(actions)
+            obs, rew, term, trunc, info = self.env.step(actions)
+            if "final_obs" in info:  # SameStep autoreset (NativeEnvRunner): the ended episodes' last obs
+                return obs, rew, term, trunc, {"final_obs": info["final_obs"]}
             return obs, rew, term, trunc, {}
 
     return LeanInfo
@@ -266,6 +276,12 @@ def build_config(cfg: dict, num_env_runners: int | None = None):
     ppo = dict(cfg["ppo"])
     nmb = int(ppo.pop("num_minibatches"))
     env_config = {**cfg["env"], "max_episode_length": int(cfg["max_episode_length"]), "threads": threads}
+    runner_cls = None
+    if cfg["sampler"] == "native":  # the array sampler: robots reset in the step that ends their episode
+        from agents.rllib_runner import NativeEnvRunner
+
+        runner_cls = NativeEnvRunner
+        env_config["autoreset_mode"] = "SameStep"
     if k == 0:  # the driver samples: the env may use the learner's threads while the learner waits
         env_config["threads"] = int(cfg["torch_threads"])
     return (
@@ -285,6 +301,7 @@ def build_config(cfg: dict, num_env_runners: int | None = None):
             rollout_fragment_length=int(cfg["rollout_fragment_length"]),
             num_cpus_per_env_runner=threads,
             batch_mode="truncate_episodes",
+            env_runner_cls=runner_cls,
         )
         .learners(num_learners=int(cfg["num_learners"]))
         .training(train_batch_size_per_learner=batch_size(cfg), minibatch_size=batch_size(cfg) // nmb, **ppo)

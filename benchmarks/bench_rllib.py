@@ -10,18 +10,22 @@ learner. Rows:
 
 - *env alone*: the native batched Rh1Walk-v1 with random actions, ``--threads`` numba threads and with one;
 - *rsl_rl PPO*: ``benchmarks/bench_train.py``'s row (``RslRlVecEnv``, the single-process trainer);
-- *RLlib PPO*: ``agents.train_rllib`` as ``rh1 train --engine rllib`` runs it, on a local Ray cluster, with
-  0 env runners (the driver samples), 1 env runner, 2 env runners sharing the same batch (each
-  ``--envs``/2 robots) and 2 env runners of ``--envs`` robots each (twice the batch);
-- the defaults switched off one at a time: 1 env runner with ``--envs``/4 robots (a 4× longer rollout, the
-  same batch), and 1 env runner whose env keeps its info dict (no ``LeanInfo``);
-- *RLlib sampler alone* (``SingleAgentEnvRunner.sample`` in this process, no update; ``--threads`` threads
-  and one) and RLlib PPO on an instant env of the same spaces (0 env runners): the parts of RLlib's step.
+- *RLlib PPO*: ``agents.train_rllib`` as ``rh1 train --engine rllib`` runs it (its env runners are
+  ``agents.rllib_runner.NativeEnvRunner``), on a local Ray cluster, with 0 env runners (the driver samples),
+  1 env runner and 2 env runners sharing the same batch (each ``--envs``/2 robots);
+- the defaults switched off one at a time: RLlib's own ``SingleAgentEnvRunner`` (``sampler: rllib``) with
+  0, 1 and 2 env runners; 2 env runners of ``--envs`` robots each (twice the batch); 1 env runner with
+  ``--envs``/4 robots (a 4× longer rollout, the same batch); RLlib's runner with the env's info dict (no
+  ``LeanInfo``);
+- *sampler alone* (``sample`` of an env runner in this process, no update; ``--threads`` threads and one;
+  ours and RLlib's) and RLlib PPO on an instant env of the same spaces (0 env runners): the parts of a step.
 
-Every PPO rate counts the iterations after the first (warm-up). The last column divides by rsl_rl's rate from
-this run. The closing line splits one env step (µs): on one core physics and reference (env alone) and what
-RLlib's sampler adds to it (sampler alone − env alone), and the learner's share (1/rate of PPO with 0 env
-runners − 1/rate of the sampler alone, same threads): the numbers ``docs/scaling.md`` projects from.
+This machine's speed drifts (other tenants: rsl_rl's rate has moved 2× between two measurements minutes
+apart), so the PPO rows run in ``--repeats`` rounds, each with its own rsl_rl measurement first; a row's
+ratio is the median over rounds of its rate / its round's rsl_rl rate. Every PPO rate counts the iterations
+after the first (warm-up). The closing line splits one env step (µs): on one core physics and reference (env
+alone) and what each sampler adds to it (sampler alone − env alone), and the learner's share (1/rate of PPO
+with 0 env runners − 1/rate of the sampler alone, same threads): the numbers ``docs/scaling.md`` projects from.
 """
 
 from __future__ import annotations
@@ -72,15 +76,20 @@ def _instant_env(env_config: dict):
         def step(self, actions):
             return self.obs, self.rew, self.done, self.done, {}
 
-    return Instant()
+    from agents.train_rllib import _lean_info_class
+
+    return _lean_info_class()(Instant(), 0)  # what NativeEnvRunner samples (LeanInfo over the vector env)
 
 
-def rllib_config(args, runners: int, envs: int, rollout: int, cpus: int, env: str | None = None):
+def rllib_config(
+    args, runners: int, envs: int, rollout: int, cpus: int, env: str | None = None, sampler: str = "native"
+):
     from agents.train_rllib import build_config, load_config
 
     cfg = load_config(
         {
             "seed": 0,
+            "sampler": sampler,
             "num_env_runners": runners,
             "envs_per_runner": envs,
             "rollout_fragment_length": rollout,
@@ -100,11 +109,13 @@ def rllib_config(args, runners: int, envs: int, rollout: int, cpus: int, env: st
     return conf
 
 
-def rllib_rate(args, runners: int, envs: int, rollout: int, cpus: int, env: str | None = None) -> float:
+def rllib_rate(
+    args, runners: int, envs: int, rollout: int, cpus: int, env: str | None = None, sampler: str = "native"
+) -> float:
     """Env steps/s of RLlib PPO with learning (iterations after the first)."""
     from agents.train_rllib import metrics
 
-    algo = rllib_config(args, runners, envs, rollout, cpus, env).build_algo()
+    algo = rllib_config(args, runners, envs, rollout, cpus, env, sampler).build_algo()
     try:
         steps0 = metrics(algo.train())["env_steps"]  # warm-up
         t0 = time.perf_counter()
@@ -133,22 +144,29 @@ class _Timed:
         return getattr(self.fn, name)
 
 
-def rllib_sampling_rate(args, envs: int, rollout: int, threads: int) -> tuple[float, dict]:
-    """Env steps/s of RLlib's sampler alone (``SingleAgentEnvRunner.sample`` in this process, no update), with
-    ``threads`` numba and torch threads; and the parts of its step, timed around RLlib's calls (µs per
-    robot-step)."""
+def rllib_sampling_rate(args, envs: int, rollout: int, threads: int, sampler: str = "native") -> tuple[float, dict]:
+    """Env steps/s of an RLlib env runner's sampling alone (``sample`` in this process, no update), with
+    ``threads`` numba and torch threads; and the parts of its step, timed around its calls (µs per
+    robot-step). ``sampler``: ``native`` (``NativeEnvRunner``) or ``rllib`` (``SingleAgentEnvRunner``)."""
     one = argparse.Namespace(**{**vars(args), "threads": threads})
-    algo = rllib_config(one, 0, envs, rollout, threads).build_algo()
+    algo = rllib_config(one, 0, envs, rollout, threads, sampler=sampler).build_algo()
     try:
         er = algo.env_runner
         er.sample()
-        parts = {
-            "env.step (physics, reference, reward)": _Timed(er.env.env.step),
-            "module forward (torch)": _Timed(er.module.forward_exploration),
-            "env-to-module connectors": _Timed(er._env_to_module),
-            "module-to-env connectors (sample, unbatch, clip)": _Timed(er._module_to_env),
-        }
-        er.env.env.step, er.module.forward_exploration, er._env_to_module, er._module_to_env = parts.values()
+        if sampler == "native":
+            parts = {
+                "env.step (physics, reference, reward)": _Timed(er._native.step),
+                "module forward (torch)": _Timed(er.module.forward_exploration),
+            }
+            er._native.step, er.module.forward_exploration = parts.values()
+        else:
+            parts = {
+                "env.step (physics, reference, reward)": _Timed(er.env.env.step),
+                "module forward (torch)": _Timed(er.module.forward_exploration),
+                "env-to-module connectors": _Timed(er._env_to_module),
+                "module-to-env connectors (sample, unbatch, clip)": _Timed(er._module_to_env),
+            }
+            er.env.env.step, er.module.forward_exploration, er._env_to_module, er._module_to_env = parts.values()
         t0 = time.perf_counter()
         steps = 0
         for _ in range(args.iters):
@@ -157,7 +175,8 @@ def rllib_sampling_rate(args, envs: int, rollout: int, threads: int) -> tuple[fl
     finally:
         algo.stop()
     out = {k: 1e6 * t.seconds / steps for k, t in parts.items()}
-    out["episode bookkeeping and the rest"] = 1e6 * wall / steps - sum(out.values())
+    rest = "sampling, arrays and episode chunks" if sampler == "native" else "episode bookkeeping and the rest"
+    out[rest] = 1e6 * wall / steps - sum(out.values())
     return steps / wall, out
 
 
@@ -170,6 +189,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--hidden", type=int, nargs="+", default=[256, 128])
     ap.add_argument("--threads", type=int, default=2, help="torch threads (learner), numba threads (env)")
     ap.add_argument("--iters", type=int, default=10, help="PPO updates timed per row")
+    ap.add_argument("--repeats", type=int, default=3, help="rounds of the PPO rows, each with its own rsl_rl rate")
     ap.add_argument("--skip-ablations", action="store_true", help="only the rows of 0, 1, 2 env runners")
     args = ap.parse_args(argv)
     import numba
@@ -184,7 +204,7 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"{n} robots × {T} steps = {n * T} samples per update, {args.epochs} epochs × {args.minibatches} "
         f"minibatches, MLP {args.hidden}, torch {torch.__version__} ({args.threads} threads), ray {ray.__version__}, "
-        f"{os.cpu_count()} cores"
+        f"{os.cpu_count()} cores, {args.repeats} rounds"
     )
     numba.set_num_threads(args.threads)
     env_rate = env_alone(n, 300)
@@ -193,20 +213,17 @@ def main(argv: list[str] | None = None) -> int:
     numba.set_num_threads(args.threads)
     from rh1_env.rsl_rl_env import RslRlVecEnv
 
-    rsl = rsl_rate(RslRlVecEnv(n, seed=0, **ENV), args, args.iters)
-    rows = [
-        (f"env alone (native Rh1Walk-v1, {n} robots, {args.threads} threads)", env_rate),
-        (f"env alone ({n} robots, 1 thread)", env_1),
-        (f"rsl_rl PPO on Rh1Walk-v1 ({n} robots, one process)", rsl),
-    ]
-    init_ray(None, num_cpus=max(os.cpu_count() or 1, 2 * args.threads + 1))
     runs = [
         (f"RLlib PPO, 0 env runners (the driver samples {n} robots)", 0, n, T, args.threads, None),
         (f"RLlib PPO, 1 env runner × {n} robots", 1, n, T, args.threads, None),
         (f"RLlib PPO, 2 env runners × {n // 2} robots (the same batch)", 2, n // 2, T, 1, None),
     ]
+    stock = "default off: RLlib's SingleAgentEnvRunner"
     if not args.skip_ablations:
         runs += [
+            (f"{stock}, 0 env runners × {n} robots", 0, n, T, args.threads, None, "rllib"),
+            (f"{stock}, 1 env runner × {n} robots", 1, n, T, args.threads, None, "rllib"),
+            (f"{stock}, 2 env runners × {n // 2} robots", 2, n // 2, T, 1, None, "rllib"),
             (f"RLlib PPO, 2 env runners × {n} robots (2× the batch)", 2, n, T, 1, None),
             (
                 f"default off: 1 env runner × {n // 4} robots, {4 * T} steps (the same batch)",
@@ -217,43 +234,76 @@ def main(argv: list[str] | None = None) -> int:
                 None,
             ),
             (
-                f"default off: 1 env runner × {n} robots, the env's info kept (no LeanInfo)",
+                f"{stock}, 1 env runner × {n} robots, the env's info kept (no LeanInfo)",
                 1,
                 n,
                 T,
                 args.threads,
                 "rh1_full_info",
+                "rllib",
             ),
         ]
+    # this machine's speed drifts by up to 2x within minutes (other tenants): every round measures rsl_rl and
+    # then each RLlib row, and each row's ratio is taken to its own round's rsl_rl rate; medians over rounds
+    rsl_rates: list[float] = []
+    rates: dict[str, list[float]] = {r[0]: [] for r in runs}
+    ratios: dict[str, list[float]] = {r[0]: [] for r in runs}
+    init_ray(None, num_cpus=max(os.cpu_count() or 1, 2 * args.threads + 1))
     try:
-        for name, k, envs, rollout, cpus, env in runs:
-            rows.append((name, rllib_rate(args, k, envs, rollout, cpus, env)))
-        rate0 = rows[3][1]  # RLlib PPO, 0 env runners
+        for _ in range(args.repeats):
+            torch.set_num_threads(args.threads)
+            rsl = rsl_rate(RslRlVecEnv(n, seed=0, **ENV), args, args.iters)
+            rsl_rates.append(rsl)
+            for name, k, envs, rollout, cpus, env, *smp in runs:
+                rate = rllib_rate(args, k, envs, rollout, cpus, env, *smp)
+                rates[name].append(rate)
+                ratios[name].append(rate / rsl)
         sampler, _ = rllib_sampling_rate(args, n, T, args.threads)
         sampler_1, parts = rllib_sampling_rate(args, n, T, 1)
+        stock_1, stock_parts = rllib_sampling_rate(args, n, T, 1, "rllib")
         learner = rllib_rate(args, 0, n, T, args.threads, "rh1_instant")
         torch.set_num_threads(args.threads)
     finally:
         ray.shutdown()
-    rows[3:3] = [
+    med = float(np.median(rsl_rates))
+    once = [
+        (f"env alone (native Rh1Walk-v1, {n} robots, {args.threads} threads)", env_rate),
+        (f"env alone ({n} robots, 1 thread)", env_1),
         (f"RLlib sampler alone ({n} robots, in this process, no update, {args.threads} threads)", sampler),
         (f"RLlib sampler alone ({n} robots, 1 thread)", sampler_1),
+        (f"RLlib's SingleAgentEnvRunner sampling alone ({n} robots, 1 thread)", stock_1),
         (f"RLlib PPO on an instant env (0 env runners, {n} robots)", learner),
     ]
-    print("\n| what | env steps/s | / rsl_rl PPO |\n|---|---|---|")
-    for name, rate in rows:
-        print(f"| {name} | {rate:,.0f} | {rate / rsl:.2f} |")
+    print(
+        f"\nrsl_rl PPO on Rh1Walk-v1 ({n} robots, one process), each round: "
+        + ", ".join(f"{r:,.0f}" for r in rsl_rates)
+        + " env steps/s"
+    )
+    print(
+        "\n| what | env steps/s (median over rounds) | / rsl_rl PPO (median of the rounds' ratios) | rounds' ratios |"
+    )
+    print("|---|---|---|---|")
+    print(f"| rsl_rl PPO on Rh1Walk-v1 ({n} robots, one process) | {med:,.0f} | 1.00 | |")
+    for name, *_ in runs:
+        rr = ratios[name]
+        print(f"| {name} | {np.median(rates[name]):,.0f} | {np.median(rr):.2f} | {' '.join(f'{x:.2f}' for x in rr)} |")
+    print("\nmeasured once (ratios to the median rsl_rl rate):\n| what | env steps/s | / rsl_rl PPO |\n|---|---|---|")
+    for name, rate in once:
+        print(f"| {name} | {rate:,.0f} | {rate / med:.2f} |")
+    rate0 = float(np.median(rates[runs[0][0]]))
     learn = 1e6 / rate0 - 1e6 / sampler
     print(
-        f"\nper env step (µs): on one core, physics and reference {1e6 / env_1:.1f}, with RLlib's sampler "
-        f"{1e6 / sampler_1:.1f} (its overhead {1e6 / sampler_1 - 1e6 / env_1:.1f}); RLlib's PPO update and "
-        f"bookkeeping on the learner ({args.threads} threads) {learn:.1f} (= 1/PPO with 0 env runners − 1/sampler "
-        f"alone); rsl_rl's whole step {1e6 / rsl:.1f}"
+        f"\nper env step (µs): on one core, physics and reference {1e6 / env_1:.1f}, with NativeEnvRunner's "
+        f"sampling {1e6 / sampler_1:.1f} (its overhead {1e6 / sampler_1 - 1e6 / env_1:.1f}), with RLlib's "
+        f"SingleAgentEnvRunner {1e6 / stock_1:.1f} (its overhead {1e6 / stock_1 - 1e6 / env_1:.1f}); RLlib's PPO "
+        f"update and bookkeeping on the learner ({args.threads} threads) {learn:.1f} (= 1/PPO with 0 env runners − "
+        f"1/sampler alone); rsl_rl's whole step {1e6 / med:.1f}"
     )
-    print(f"\nRLlib's sampler on one core, {n} robots, by its own timers (µs per robot-step):")
-    print("| part | µs |\n|---|---|")
-    for k, v in parts.items():
-        print(f"| {k} | {v:.1f} |")
+    for title, p in (("NativeEnvRunner", parts), ("RLlib's SingleAgentEnvRunner", stock_parts)):
+        print(f"\n{title} sampling on one core, {n} robots, by its own timers (µs per robot-step):")
+        print("| part | µs |\n|---|---|")
+        for k, v in p.items():
+            print(f"| {k} | {v:.1f} |")
     return 0
 
 

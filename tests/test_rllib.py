@@ -44,6 +44,7 @@ def test_config_defaults_and_batch() -> None:
         ({"env": {"action_mod": "pose"}}, "action_mod"),
         ({"ppo": {"num_minibatches": 3}}, "num_minibatches"),
         ({"max_minutes": 0}, "max_minutes"),
+        ({"sampler": "fast"}, "sampler"),
     ],
 )
 def test_bad_config_names_the_field(change: dict, field: str) -> None:
@@ -119,3 +120,40 @@ def test_one_runner_same_seed_repeats(ray_cluster) -> None:
         results.append(m)
     for key in ("policy_loss", "vf_loss", "entropy"):
         assert np.isfinite(results[0][key]) and results[0][key] == results[1][key], key
+
+
+def test_native_sampler_gives_rllibs_episodes(ray_cluster) -> None:
+    """The array sampler (agents.rllib_runner.NativeEnvRunner) against RLlib's own SingleAgentEnvRunner,
+    the same module and seed, deterministic actions: the same observations, actions, rewards and episode
+    ends, chunk by chunk, across a fragment boundary and a time limit in mid-fragment (robots reset there:
+    the stock runner's reset step is not a sample, so both give 8 steps per robot per fragment)."""
+    from ray.rllib.core.columns import Columns
+    from ray.rllib.env.single_agent_env_runner import SingleAgentEnvRunner
+
+    from agents.rllib_runner import NativeEnvRunner
+    from agents.train_rllib import build_config
+
+    cfg = load_config({**TINY, "num_env_runners": 0, "max_episode_length": 12})
+    native = NativeEnvRunner(config=build_config(cfg))
+    stock = SingleAgentEnvRunner(config=build_config({**cfg, "sampler": "rllib"}))
+    stock.module.set_state(native.module.get_state())
+    for fragment in range(2):
+        ours, theirs = native.sample(explore=False), stock.sample(explore=False)
+        assert sum(len(e) for e in ours) == sum(len(e) for e in theirs) == 4 * 8
+        key = lambda e: (e.t_started, e.get_observations(0).tobytes())  # noqa: E731
+        ours, theirs = sorted(ours, key=key), sorted(theirs, key=key)
+        assert len(ours) == len(theirs) == (4 if fragment == 0 else 8)
+        for a, b in zip(ours, theirs, strict=True):
+            assert a.t_started == b.t_started and len(a) == len(b)
+            assert a.is_terminated == b.is_terminated and a.is_truncated == b.is_truncated
+            assert np.array_equal(a.get_observations(), b.get_observations())
+            assert np.array_equal(a.get_actions(), b.get_actions())
+            assert np.allclose(a.get_rewards(), b.get_rewards(), rtol=1e-6, atol=1e-6)
+            for k in (Columns.ACTION_DIST_INPUTS, Columns.ACTION_LOGP):
+                assert np.array_equal(a.get_extra_model_outputs(k), b.get_extra_model_outputs(k)), k
+        if fragment == 1:  # every robot hit the 12-step limit at step 4 of this fragment
+            assert sum(e.is_truncated for e in ours) == 4 and not any(e.is_terminated for e in ours)
+        continued = [e.id_ for e in ours if e.t_started > 0]
+        assert fragment == 0 or len(continued) == 4
+    native.stop()
+    stock.stop()

@@ -13,6 +13,7 @@ max_minutes: null              # wall-clock budget; null: none
 checkpoint_interval: 50        # iterations between checkpoints (a last one is always written)
 torch_threads: 2               # the learner's torch threads
 max_episode_length: 1000       # 20 s; a robot that reaches it is truncated and reset
+sampler: native                # native: agents.rllib_runner.NativeEnvRunner (arrays); rllib: RLlib's SingleAgentEnvRunner
 env:                           # Rh1Walk-v1 keyword arguments (configs/env.yaml fields)
   action_mode: pose
   residual_scale: 0.5          # rad at a = ±1 about the standing pose
