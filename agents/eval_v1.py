@@ -1,7 +1,7 @@
 """``rh1 eval`` on Rh1Walk-v1: every controller on the same seeded episodes with drawn commands, nominal,
 under pushes and on random floors, and a push-recovery table.
 
-    rh1 eval --episodes 200 --seed 11000     # scripted, zero and the shipped rsl_residual_e3m2.pt, rsl_scratch_smooth.pt
+    rh1 eval --episodes 200 --seed 11000   # scripted, zero, the shipped rsl_residual_e3m2.pt, rsl_scratch_smooth.pt
     rh1 eval --policy scripted --conditions pushes --push-levels 6 10 14 18 22 --episodes 100
 
 Controllers (``--policy``, several): ``scripted`` (the ZMP stabiliser, ``scripted:GAINS`` with other
