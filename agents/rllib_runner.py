@@ -3,8 +3,8 @@
 RLlib's ``SingleAgentEnvRunner`` handles every robot in Python at every step: it unbatches the
 observations and actions, appends them to one ``SingleAgentEpisode`` per robot
 (``add_env_step``), runs the env-to-module and module-to-env connector pipelines and the per-robot
-episode callbacks. On one core that doubles the cost of a robot-step of Rh1Walk-v1 (83 against 40 µs,
-``docs/scaling.md``). This runner is the same runner (RLlib's own ``env_runner_cls`` extension point:
+episode callbacks. On one core that adds 39 µs to the 61 µs of a robot-step of Rh1Walk-v1 (this runner
+adds 5; ``docs/scaling.md``). This runner is the same runner (RLlib's own ``env_runner_cls`` extension point:
 weights, states, metrics, checkpoints and the learner side are RLlib's), with ``_sample`` rewritten
 for the case RLlib's PPO uses, ``truncate_episodes`` fragments:
 

@@ -192,6 +192,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeats", type=int, default=3, help="rounds of the PPO rows, each with its own rsl_rl rate")
     ap.add_argument("--skip-ablations", action="store_true", help="only the rows of 0, 1, 2 env runners")
     args = ap.parse_args(argv)
+    if args.repeats < 1 or args.iters < 1:
+        ap.error("--repeats and --iters must be ≥ 1")
     import numba
     import ray
     import torch

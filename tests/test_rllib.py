@@ -137,6 +137,7 @@ def test_native_sampler_gives_rllibs_episodes(ray_cluster) -> None:
     native = NativeEnvRunner(config=build_config(cfg))
     stock = SingleAgentEnvRunner(config=build_config({**cfg, "sampler": "rllib"}))
     stock.module.set_state(native.module.get_state())
+    ids: set[str] = set()  # RLlib episode ids of the chunks left ongoing by the last fragment
     for fragment in range(2):
         ours, theirs = native.sample(explore=False), stock.sample(explore=False)
         assert sum(len(e) for e in ours) == sum(len(e) for e in theirs) == 4 * 8
@@ -153,7 +154,8 @@ def test_native_sampler_gives_rllibs_episodes(ray_cluster) -> None:
                 assert np.array_equal(a.get_extra_model_outputs(k), b.get_extra_model_outputs(k)), k
         if fragment == 1:  # every robot hit the 12-step limit at step 4 of this fragment
             assert sum(e.is_truncated for e in ours) == 4 and not any(e.is_terminated for e in ours)
-        continued = [e.id_ for e in ours if e.t_started > 0]
-        assert fragment == 0 or len(continued) == 4
+        continued = {e.id_ for e in ours if e.t_started > 0}
+        assert continued == ids  # an ongoing episode keeps its RLlib id across fragments
+        ids = {e.id_ for e in ours if not e.is_done}
     native.stop()
     stock.stop()
