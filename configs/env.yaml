@@ -53,6 +53,7 @@ reward:                        # weights; each term is in info["reward_<name>"]
   action_rate: 0.0             # v1: -mean((a_t - a_{t-1})²) over the joints
   joint_limits: 0.0            # v1: -Σ joint angle beyond the URDF limits (rad)
   foot_slip: 0.0               # v1: -Σ horizontal speed (m/s) of the soles carrying > 10 % m g
+  contact_force: 0.0           # v1: -Σ max(f_z / m g - 1.5, 0) over the soles (impacts)
 reward_scales:                 # σ of the tracking terms
   zmp: 0.05                    # m
   com: 0.05                    # m

@@ -10,6 +10,11 @@ default: ``agents.eval_v1``'s window, about a stride) of the measured (vx, vy, �
 kept as running sums over a ring of the last W values: they reward what the evaluation measures, the
 mean velocity over a stride, not the foot-to-foot sway within it. A window is updated once per control
 step (``steps[i]`` advanced), so evaluating again after an autoreset changes nothing.
+
+The contact-force term penalises each sole's vertical floor force (sampled at the control step) beyond
+``CONTACT_FORCE_FREE`` = 1.5 body weights: the scripted walk's soles stay below 1.2 m g (1.17 at most over
+16 robots × 10 s; the load moves from foot to foot smoothly), while a quarter of the sole-steps of
+``rsl_scratch_smooth.pt``, which stamps, are above 1.5 (up to 3.7).
 """
 
 from __future__ import annotations
@@ -19,6 +24,8 @@ import math
 from numba import njit
 
 from ._kernels import _rel, body_observation, pelvis_and_stance, tracking_terms, unit_quaternion
+
+CONTACT_FORCE_FREE = 1.5  # body weights per sole that the contact_force term leaves free (module doc)
 
 
 @njit(cache=True)
@@ -195,7 +202,13 @@ def observe_reward_v1_kernel(
             prev_sole[i, f, 0] = sx
             prev_sole[i, f, 1] = sy
         t[14] = -weights[14] * sl
-        reward[i] = acc + t[8] + t[9] + t[10] + t[11] + t[12] + t[13] + t[14]
+        # contact force: each sole's vertical floor force beyond CONTACT_FORCE_FREE × m g (legged_gym's
+        # feet_contact_forces, in body weights): stamping impacts, not the load of a walk
+        cf = 0.0
+        for f in range(2):
+            cf += max(m[feet + 3 * f + 2] / mg - CONTACT_FORCE_FREE, 0.0)
+        t[15] = -weights[15] * cf
+        reward[i] = acc + t[8] + t[9] + t[10] + t[11] + t[12] + t[13] + t[14] + t[15]
         terminated[i] = done
         fallen[i] = fl
         tilt[i] = ti

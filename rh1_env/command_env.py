@@ -56,8 +56,10 @@ v0's eight terms (``Rh1Walk-v0``'s table), tracking the online reference, plus
 | action_rate | 0 | −mean over the joints of (a_t − a_{t−1})² (the clipped actions) |
 | joint_limits | 0 | −Σ of the joint angles beyond the URDF limits (rad) |
 | foot_slip | 0 | −Σ horizontal speed (m/s) over the step of each sole carrying more than 10 % of m g |
+| contact_force | 0 | −Σ over the soles of max(f_z / m g − 1.5, 0), f_z the vertical floor force (impacts) |
 
-The last five are off by default; ``configs/rsl_rl/scratch_smooth.yaml`` turns them on. The stride means
+The last six are off by default; ``configs/rsl_rl/scratch_smooth.yaml`` turns the first five of them on,
+``configs/rsl_rl/scratch_gentle.yaml`` all six. The stride means
 reward what ``agents.eval_v1`` measures (the window's mean velocity) rather than the foot-to-foot sway
 within a stride; the regularisers are legged_gym's and humanoid-gym's against a stamping gait.
 
@@ -109,7 +111,7 @@ measured velocity in ``plots/velocity``).
   velocity and yaw-rate rewards. Before any release (0.1.0) its footsteps moved from being committed
   at lift-off to the landing before (references differ after a command change); ``action_mode`` pose
   ``reference_init`` and ``capture_point`` were added with defaults that change nothing; so were the
-  reward terms velocity_mean, yaw_rate_mean, action_rate, joint_limits and foot_slip (weight 0),
+  reward terms velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip and contact_force (weight 0),
   ``reward_window`` and ``max_com_error`` (0).
 * v0: one precomputed 8-step gait per episode (``rh1_env.walk_env``).
 """

@@ -36,7 +36,7 @@ ENV_YAML = CONFIG_DIR / "env.yaml"
 ACTION_MODES = ("residual", "absolute", "pose", "torque")
 REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
 # Rh1Walk-v1 adds the velocity-tracking terms, per step and over the stride (moving averages), and the
-# regularisers of a learned gait: action rate, joint angles beyond their limits, sliding loaded soles
+# regularisers of a learned gait: action rate, joint angles beyond their limits, sliding loaded soles, impacts
 REWARD_TERMS_V1 = (
     *REWARD_TERMS,
     "velocity",
@@ -46,6 +46,7 @@ REWARD_TERMS_V1 = (
     "action_rate",
     "joint_limits",
     "foot_slip",
+    "contact_force",
 )
 COMMAND_AXES = ("vx", "vy", "wz")
 # the exp-kernel terms, with a σ each
@@ -132,6 +133,7 @@ class EnvConfig:
             "action_rate": 0.0,
             "joint_limits": 0.0,
             "foot_slip": 0.0,
+            "contact_force": 0.0,
         }
     )
     reward_scales: dict = field(

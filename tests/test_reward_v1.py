@@ -1,6 +1,6 @@
 """Rh1Walk-v1's stride-mean and regularising reward terms against their definitions, recomputed here in
 numpy from what the env reports (``info["velocity"]``, ``info["command"]``, the simulator's joint angles,
-sole poses and foot forces): velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip."""
+sole poses and foot forces): velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip, contact_force."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ from rh1_env.core import EnvConfig, EnvConfigError
 
 WEIGHTS = {"velocity_mean": 2.0, "yaw_rate_mean": 1.0, "action_rate": 0.5, "joint_limits": 2.0, "foot_slip": 0.3}
 SCALES = {"velocity_mean": 0.1, "yaw_rate_mean": 0.2}
+LEG_PITCH = ("hip_pitch", "knee_pitch", "ankle_pitch")
 
 
 def _rollout(steps: int, window: float = 0.4, actions=None):
@@ -81,16 +82,46 @@ def test_action_rate_joint_limits_and_foot_slip_against_numpy() -> None:
     assert hit_limits and hit_slip  # the checks saw non-zero values
 
 
+def test_contact_force_against_numpy() -> None:
+    """Squat and extend the legs in 0.12 s blocks: the robot hops (and falls, and is reset), and the
+    push-offs load each sole with more than 1.5 body weights; the term is −w Σ max(f_z / m g − 1.5, 0) over
+    the soles, f_z measured."""
+    env = Rh1WalkV1VectorEnv(
+        2,
+        parallel=False,
+        reward_weights={"contact_force": 3.0},
+        action_mode="pose",
+        residual_scale=0.5,
+        feedforward=False,
+        max_episode_steps=None,
+    )
+    env.reset(seed=[3, 4], options={"command": [0.0, 0.0, 0.0]})
+    legs = [j for j, n in enumerate(env.core.model.joint_names) if n.split("_", 1)[1] in LEG_PITCH]
+    mg = env.core.mg
+    hit = 0
+    for k in range(30):
+        a = np.zeros((2, 21))
+        a[:, legs] = 1.0 if (k // 6) % 2 == 0 else -1.0
+        _, _, term, _, info = env.step(a)
+        if term.any():  # a fall: the autoreset replaced the measurements
+            continue
+        f = env.core.sim.measurements[:, [MEAS_FEET + 2, MEAS_FEET + 5]] / mg
+        want = -3.0 * np.maximum(f - 1.5, 0.0).sum(1)
+        np.testing.assert_allclose(info["reward_contact_force"], want, rtol=1e-12, atol=1e-15)
+        hit += int((want < 0).sum())
+    assert hit >= 2  # the landings were above the free load
+
+
 def test_reward_is_the_sum_of_its_terms_and_new_terms_default_off() -> None:
     _, out = _rollout(10)
     for info, _, _, _, r in out:
         np.testing.assert_allclose(r, sum(v for k, v in info.items() if k.startswith("reward_")), rtol=1e-12)
     cfg = EnvConfig.from_yaml_and_kwargs()
-    assert all(cfg.reward_weights[k] == 0.0 for k in WEIGHTS)
+    assert all(cfg.reward_weights[k] == 0.0 for k in (*WEIGHTS, "contact_force"))
     env = Rh1WalkV1VectorEnv(1, parallel=False)
     env.reset(seed=0)
     _, _, _, _, info = env.step(np.ones((1, 21)))
-    assert all(info[f"reward_{k}"][0] == 0.0 for k in WEIGHTS)
+    assert all(info[f"reward_{k}"][0] == 0.0 for k in (*WEIGHTS, "contact_force"))
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, "x"])
