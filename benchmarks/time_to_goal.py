@@ -11,6 +11,11 @@ velocity error per mark and, per run, the first mark at which the checkpoint mee
 ``--max-falls`` falls and a velocity error of at most ``--max-velocity-error``): the wall-clock time to the
 goal that issue 13's item 3 asks to choose the update settings by. Use tuning seeds here (500–699 by the
 convention of ``docs/baselines.md``), never the held-out ones.
+
+    python benchmarks/time_to_goal.py --from-csv A.csv B.csv [--out merged.csv] [--plot PNG]
+
+reads earlier ``--out`` tables instead of playing anything (their runs in order, a run's rows from the last
+table that has it) and prints, merges and plots them: a run added later joins the others' figure.
 """
 
 from __future__ import annotations
@@ -56,7 +61,8 @@ def checkpoints_at_marks(run: Path, every: float) -> list[tuple[float, int, int,
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
-    ap.add_argument("runs", type=Path, nargs="+", help="rsl_rl run folders (runs/<name>/)")
+    ap.add_argument("runs", type=Path, nargs="*", help="rsl_rl run folders (runs/<name>/)")
+    ap.add_argument("--from-csv", type=Path, nargs="+", default=None, help="earlier --out tables to merge")
     ap.add_argument("--every", type=float, default=5.0, help="minutes between marks (default 5)")
     ap.add_argument("--episodes", type=int, default=200)
     ap.add_argument("--seed", type=int, default=500, help="first seed (tuning seeds; default 500)")
@@ -67,10 +73,12 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.every <= 0 or args.episodes < 1:
         ap.error("--every must be > 0 and --episodes ≥ 1")
-    from agents.eval_v1 import evaluate
-
-    table = []
+    if bool(args.runs) == bool(args.from_csv):
+        ap.error("give run folders or --from-csv tables (one of the two)")
+    table = [] if args.from_csv is None else read_tables(args.from_csv, args)
     for run in args.runs:
+        from agents.eval_v1 import evaluate
+
         reached = None
         for mark, it, steps, ckpt in checkpoints_at_marks(run, args.every):
             (row,) = evaluate({ckpt.name: str(ckpt)}, args.episodes, args.seed, ("commands",), progress=False)
@@ -121,6 +129,42 @@ def main(argv: list[str] | None = None) -> int:
     if args.plot is not None:
         plot(table, args.plot, f"{args.episodes} commanded episodes, tuning seeds {seeds}", args)
     return 0
+
+
+def read_tables(paths: list[Path], args: argparse.Namespace) -> list:
+    """The rows of earlier ``--out`` tables (module doc), the goal judged by ``args``' thresholds; sets
+    ``args.episodes`` and ``args.seed`` from them and raises ValueError, naming the file, if they were played
+    on other episodes than the first table's."""
+    runs: dict[str, list] = {}
+    seeds = None
+    for path in paths:
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        for r in rows:
+            if seeds is None:
+                seeds = (r["seeds"], int(r["episodes"]))
+            elif (r["seeds"], int(r["episodes"])) != seeds:
+                raise ValueError(f"{path}: rows on seeds {r['seeds']} ({r['episodes']} episodes), not {seeds[0]}")
+        for name in dict.fromkeys(r["run"] for r in rows):
+            runs[name] = [
+                (
+                    name,
+                    float(r["minutes"]),
+                    int(r["iteration"]),
+                    int(r["env_steps"]),
+                    int(r["falls"]),
+                    float(r["velocity_error"]),
+                    float(r["yaw_rate_error"]),
+                    int(r["falls"]) <= args.max_falls and float(r["velocity_error"]) <= args.max_velocity_error,
+                )
+                for r in rows
+                if r["run"] == name
+            ]
+    if seeds is None:
+        raise ValueError(f"{paths[0]}: no rows")
+    args.episodes = seeds[1]
+    args.seed = int(seeds[0].replace("–", "-").split("-")[0])
+    return [row for rows in runs.values() for row in rows]
 
 
 def plot(table: list, out: Path, title: str, args: argparse.Namespace) -> Path:
