@@ -7,7 +7,7 @@
     rh1 view --policy runs/ppo/best_model.zip --episodes 3 --seed 7
     rh1 train --trainer rsl_rl --config configs/rsl_rl/residual.yaml   # rsl_rl PPO on Rh1Walk-v1
     rh1 train --config configs/ppo/residual.yaml   # SB3 PPO baseline on Rh1Walk-v0 into runs/residual/
-    rh1 train --engine rllib --config configs/rllib/ppo.yaml --num-env-runners 2   # Ray RLlib PPO on Rh1Walk-v1
+    rh1 train --engine rllib --config configs/rllib/ppo.yaml [--num-env-runners K]   # Ray RLlib PPO on Rh1Walk-v1
     rh1 eval --policy scripted zero runs/rsl_residual/final_model.pt --episodes 200   # Rh1Walk-v1
     rh1 eval --env v0 --ppo agents/pretrained/residual_ppo.zip --episodes 20
 

@@ -29,7 +29,10 @@ profiles showed): the physics is one compiled call for all robots of a runner, b
 - no action unsquash/clip connector pass (``normalize_actions=False, clip_actions=False``): the env clips
   the actions to [−1, 1] in its compiled step, RLlib's pass copies and clips them robot by robot;
 - no observation filter connector (``MeanStdFilter`` adds a per-robot pass per step): the policy sees the
-  raw observation.
+  raw observation;
+- on one machine, no env runner actor (``num_env_runners: 0``, the default): the driver samples its robots
+  between updates, as rsl_rl does, and skips the Ray hand-over of each fragment (``benchmarks/bench_rllib.py``:
+  0.74 of rsl_rl's steps/s against 0.58 with one runner); on a cluster ``--num-env-runners K`` adds them.
 
 The YAML (``configs/rllib/ppo.yaml`` documents every field): run fields (``RUN_KEYS``, ``sampler`` among
 them), ``env`` (Rh1Walk-v1 keyword arguments, checked by the env's own ``EnvConfig``), ``ppo``
@@ -66,7 +69,7 @@ REPO = Path(__file__).resolve().parents[1]
 DEFAULT_CONFIG = REPO / "configs" / "rllib" / "ppo.yaml"
 RUN_KEYS = {
     "seed": 0,
-    "num_env_runners": 1,
+    "num_env_runners": 0,
     "envs_per_runner": 64,
     "rollout_fragment_length": 32,
     "cpus_per_env_runner": 1,

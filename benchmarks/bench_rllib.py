@@ -23,9 +23,12 @@ learner. Rows:
 This machine's speed drifts (other tenants: rsl_rl's rate has moved 2× between two measurements minutes
 apart), so the PPO rows run in ``--repeats`` rounds, each with its own rsl_rl measurement first; a row's
 ratio is the median over rounds of its rate / its round's rsl_rl rate. Every PPO rate counts the iterations
-after the first (warm-up). The closing line splits one env step (µs): on one core physics and reference (env
-alone) and what each sampler adds to it (sampler alone − env alone), and the learner's share (1/rate of PPO
-with 0 env runners − 1/rate of the sampler alone, same threads): the numbers ``docs/scaling.md`` projects from.
+after the first (warm-up). Each PPO row's iterations are also split by PPO's ``training_step`` calls
+(sampling with the hand-over of the episodes, learner update, weight sync, the rest), per env step: where
+env runners lose what the driver's own sampling does not. The closing line splits one env step (µs): on
+one core physics and reference (env alone) and what each sampler adds to it (sampler alone − env alone),
+and the learner's share (1/rate of PPO with 0 env runners − 1/rate of the sampler alone, same threads):
+the numbers ``docs/scaling.md`` projects from.
 """
 
 from __future__ import annotations
@@ -109,21 +112,51 @@ def rllib_config(
     return conf
 
 
+SPLIT = ("sampling", "learner update", "weight sync", "the rest")  # rllib_rate's parts of an iteration
+
+
 def rllib_rate(
-    args, runners: int, envs: int, rollout: int, cpus: int, env: str | None = None, sampler: str = "native"
+    args,
+    runners: int,
+    envs: int,
+    rollout: int,
+    cpus: int,
+    env: str | None = None,
+    sampler: str = "native",
+    split: dict | None = None,
 ) -> float:
-    """Env steps/s of RLlib PPO with learning (iterations after the first)."""
+    """Env steps/s of RLlib PPO with learning (iterations after the first). ``split``: filled with the wall
+    time per env step (µs) of PPO's ``training_step`` parts (``SPLIT``), timed around its calls: sampling
+    (``synchronous_parallel_sample``: the runners' ``sample()`` and the hand-over of their episodes), the
+    learner update (learner connectors, GAE, the epochs), the weight sync to the runners, and the rest of
+    ``Algorithm.train`` (metrics, connector-state sync)."""
+    import ray.rllib.algorithms.ppo.ppo as ppo_mod
+
     from agents.train_rllib import metrics
 
     algo = rllib_config(args, runners, envs, rollout, cpus, env, sampler).build_algo()
+    sample0 = ppo_mod.synchronous_parallel_sample
     try:
         steps0 = metrics(algo.train())["env_steps"]  # warm-up
+        timed = {
+            "sampling": _Timed(sample0),
+            "learner update": _Timed(algo.learner_group.update),
+            "weight sync": _Timed(algo.env_runner_group.sync_weights),
+        }
+        ppo_mod.synchronous_parallel_sample = timed["sampling"]
+        algo.learner_group.update = timed["learner update"]
+        algo.env_runner_group.sync_weights = timed["weight sync"]
         t0 = time.perf_counter()
         for _ in range(args.iters):
             r = algo.train()
         wall = time.perf_counter() - t0
-        return (metrics(r)["env_steps"] - steps0) / wall
+        steps = metrics(r)["env_steps"] - steps0
+        if split is not None:
+            split.update({k: 1e6 * t.seconds / steps for k, t in timed.items()})
+            split["the rest"] = 1e6 * wall / steps - sum(split.values())
+        return steps / wall
     finally:
+        ppo_mod.synchronous_parallel_sample = sample0
         algo.stop()
 
 
@@ -250,6 +283,7 @@ def main(argv: list[str] | None = None) -> int:
     rsl_rates: list[float] = []
     rates: dict[str, list[float]] = {r[0]: [] for r in runs}
     ratios: dict[str, list[float]] = {r[0]: [] for r in runs}
+    splits: dict[str, list[dict]] = {r[0]: [] for r in runs}
     init_ray(None, num_cpus=max(os.cpu_count() or 1, 2 * args.threads + 1))
     try:
         for _ in range(args.repeats):
@@ -257,7 +291,9 @@ def main(argv: list[str] | None = None) -> int:
             rsl = rsl_rate(RslRlVecEnv(n, seed=0, **ENV), args, args.iters)
             rsl_rates.append(rsl)
             for name, k, envs, rollout, cpus, env, *smp in runs:
-                rate = rllib_rate(args, k, envs, rollout, cpus, env, *smp)
+                split: dict = {}
+                rate = rllib_rate(args, k, envs, rollout, cpus, env, *(smp or ["native"]), split=split)
+                splits[name].append(split)
                 rates[name].append(rate)
                 ratios[name].append(rate / rsl)
         sampler, _ = rllib_sampling_rate(args, n, T, args.threads)
@@ -289,6 +325,13 @@ def main(argv: list[str] | None = None) -> int:
     for name, *_ in runs:
         rr = ratios[name]
         print(f"| {name} | {np.median(rates[name]):,.0f} | {np.median(rr):.2f} | {' '.join(f'{x:.2f}' for x in rr)} |")
+    print(
+        "\nwhere an RLlib PPO iteration's time goes, per env step (µs, medians over rounds; "
+        "rllib_rate's doc):\n| what | " + " | ".join(SPLIT) + " | all |\n|---|" + "---|" * (len(SPLIT) + 1)
+    )
+    for name, *_ in runs:
+        med_split = {k: float(np.median([sp[k] for sp in splits[name]])) for k in SPLIT}
+        print(f"| {name} | " + " | ".join(f"{med_split[k]:.1f}" for k in SPLIT) + f" | {sum(med_split.values()):.1f} |")
     print("\nmeasured once (ratios to the median rsl_rl rate):\n| what | env steps/s | / rsl_rl PPO |\n|---|---|---|")
     for name, rate in once:
         print(f"| {name} | {rate:,.0f} | {rate / med:.2f} |")

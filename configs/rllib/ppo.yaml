@@ -1,9 +1,10 @@
 # PPO from scratch on Rh1Walk-v1 with Ray RLlib (new API stack): the env and update settings of
-# configs/rsl_rl/scratch.yaml (64 robots × 32 steps = 2048 samples per update with one env runner,
-# 5 epochs × 4 minibatches, MLP [256, 128] ELU), so that the two trainers compare step for step.
+# configs/rsl_rl/scratch.yaml (64 robots × 32 steps = 2048 samples per update, 5 epochs × 4 minibatches,
+# MLP [256, 128] ELU), so that the two trainers compare step for step.
 # Samples per update = max(1, num_env_runners) × envs_per_runner × rollout_fragment_length.
 seed: 0
-num_env_runners: 1             # Ray actors stepping the env (0: sample in the driver process)
+num_env_runners: 0             # Ray actors stepping the env; 0: the driver samples (fastest on one machine:
+                               # docs/scaling.md); on a cluster --num-env-runners K
 envs_per_runner: 64            # robots per env runner, stepped in one compiled call
 rollout_fragment_length: 32    # steps per robot per update
 cpus_per_env_runner: 1         # Ray CPUs each env runner reserves; also its numba and torch threads
