@@ -31,8 +31,9 @@ profiles showed): the physics is one compiled call for all robots of a runner, b
 - no observation filter connector (``MeanStdFilter`` adds a per-robot pass per step): the policy sees the
   raw observation;
 - on one machine, no env runner actor (``num_env_runners: 0``, the default): the driver samples its robots
-  between updates, as rsl_rl does, and skips the Ray hand-over of each fragment (``benchmarks/bench_rllib.py``:
-  0.74 of rsl_rl's steps/s against 0.58 with one runner); on a cluster ``--num-env-runners K`` adds them.
+  between updates, as rsl_rl does, and skips the Ray hand-over of each fragment (``benchmarks/bench_rllib.py``,
+  10 rounds: a median 0.82 of rsl_rl's steps/s, against 0.68 with one runner); on a cluster
+  ``--num-env-runners K`` adds them.
 
 The YAML (``configs/rllib/ppo.yaml`` documents every field): run fields (``RUN_KEYS``, ``sampler`` among
 them), ``env`` (Rh1Walk-v1 keyword arguments, checked by the env's own ``EnvConfig``), ``ppo``
