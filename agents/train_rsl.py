@@ -280,7 +280,8 @@ def train(
 
 def plot_curves(runs: dict[str, str | Path], out: str | Path, smooth: int = 20) -> Path:
     """PNG of runs' ``curve.csv`` against wall-clock minutes: mean episode return, mean episode length and the
-    share of ended episodes that fell (training episodes, stochastic policy), a ``smooth``-iteration mean."""
+    share of ended episodes that fell (training episodes, stochastic policy), a ``smooth``-iteration mean.
+    ``runs``: label → a run folder or a curve CSV itself (``docs/curves/<run>.csv``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -288,7 +289,9 @@ def plot_curves(runs: dict[str, str | Path], out: str | Path, smooth: int = 20) 
 
     fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     for label, run in runs.items():
-        rows = [r for r in csv.DictReader(open(Path(run) / "curve.csv")) if r["mean_return"] != ""]
+        path = Path(run) if Path(run).suffix == ".csv" else Path(run) / "curve.csv"
+        with open(path, newline="") as fh:
+            rows = [r for r in csv.DictReader(fh) if r["mean_return"] != ""]
         t = np.array([float(r["wall_s"]) for r in rows]) / 60.0
         k = np.ones(smooth) / smooth
         for ax, key in zip(axes, ("mean_return", "mean_length", "fell"), strict=True):
