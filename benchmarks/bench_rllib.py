@@ -282,20 +282,16 @@ def main(argv: list[str] | None = None) -> int:
     # then each RLlib row, and each row's ratio is taken to its own round's rsl_rl rate; medians over rounds
     rsl_rates: list[float] = []
     rates: dict[str, list[float]] = {r[0]: [] for r in runs}
-    ratios: dict[str, list[float]] = {r[0]: [] for r in runs}
     splits: dict[str, list[dict]] = {r[0]: [] for r in runs}
     init_ray(None, num_cpus=max(os.cpu_count() or 1, 2 * args.threads + 1))
     try:
         for _ in range(args.repeats):
             torch.set_num_threads(args.threads)
-            rsl = rsl_rate(RslRlVecEnv(n, seed=0, **ENV), args, args.iters)
-            rsl_rates.append(rsl)
+            rsl_rates.append(rsl_rate(RslRlVecEnv(n, seed=0, **ENV), args, args.iters))
             for name, k, envs, rollout, cpus, env, *smp in runs:
                 split: dict = {}
-                rate = rllib_rate(args, k, envs, rollout, cpus, env, *(smp or ["native"]), split=split)
+                rates[name].append(rllib_rate(args, k, envs, rollout, cpus, env, *smp, split=split))
                 splits[name].append(split)
-                rates[name].append(rate)
-                ratios[name].append(rate / rsl)
         sampler, _ = rllib_sampling_rate(args, n, T, args.threads)
         sampler_1, parts = rllib_sampling_rate(args, n, T, 1)
         stock_1, stock_parts = rllib_sampling_rate(args, n, T, 1, "rllib")
@@ -323,7 +319,7 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|---|")
     print(f"| rsl_rl PPO on Rh1Walk-v1 ({n} robots, one process) | {med:,.0f} | 1.00 | |")
     for name, *_ in runs:
-        rr = ratios[name]
+        rr = [rate / rsl for rate, rsl in zip(rates[name], rsl_rates, strict=True)]  # each to its round's
         print(f"| {name} | {np.median(rates[name]):,.0f} | {np.median(rr):.2f} | {' '.join(f'{x:.2f}' for x in rr)} |")
     print(
         "\nwhere an RLlib PPO iteration's time goes, per env step (µs, medians over rounds; "

@@ -82,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
         reached = None
         for mark, it, steps, ckpt in checkpoints_at_marks(run, args.every):
             (row,) = evaluate({ckpt.name: str(ckpt)}, args.episodes, args.seed, ("commands",), progress=False)
-            ok = row.falls <= args.max_falls and row.velocity_error <= args.max_velocity_error
+            ok = meets_goal(row.falls, row.velocity_error, args)
             if ok and reached is None:
                 reached = mark
             table.append((run.name, mark, it, steps, row.falls, row.velocity_error, row.yaw_rate_error, ok))
@@ -131,6 +131,11 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
+def meets_goal(falls: int, velocity_error: float, args: argparse.Namespace) -> bool:
+    """At most ``--max-falls`` falls and a velocity error of at most ``--max-velocity-error``."""
+    return falls <= args.max_falls and velocity_error <= args.max_velocity_error
+
+
 def read_tables(paths: list[Path], args: argparse.Namespace) -> list:
     """The rows of earlier ``--out`` tables (module doc), the goal judged by ``args``' thresholds; sets
     ``args.episodes`` and ``args.seed`` from them and raises ValueError, naming the file, if they were played
@@ -155,7 +160,7 @@ def read_tables(paths: list[Path], args: argparse.Namespace) -> list:
                     int(r["falls"]),
                     float(r["velocity_error"]),
                     float(r["yaw_rate_error"]),
-                    int(r["falls"]) <= args.max_falls and float(r["velocity_error"]) <= args.max_velocity_error,
+                    meets_goal(int(r["falls"]), float(r["velocity_error"]), args),
                 )
                 for r in rows
                 if r["run"] == name
