@@ -10,10 +10,12 @@ Episodes run ``--batch`` at a time in the native vector env (episode i has seed 
 Metrics, per episode, then averaged over episodes:
 
 - *falls*: episodes terminated before the time limit;
-- *velocity error*: |v̄ − v̄_cmd| over the walking time, v̄ the COG displacement over one stride
-  window (``--window``, 1.7 s = two steps, which averages out the sway from foot to foot) in the
-  pelvis heading frame divided by the window, v̄_cmd the mean command over the same window;
-  walking time = windows whose command is non-zero throughout; fallen episodes count until the fall;
+- *velocity error*: |v̄ − v̄_cmd| over the walking time, v̄ the mean COG velocity in the pelvis heading
+  frame over one stride window (``--window``, 1.7 s = two steps, which averages out the sway from foot
+  to foot), v̄_cmd the mean command over the same window; walking time = windows whose command is
+  non-zero throughout; fallen episodes count until the fall. The *chord* column is the measure of the
+  tables before 2026-12-15 (the window's displacement in the heading at mid-window), which counts a
+  perfect arc short by sin(ωT/2)/(ωT/2) and the sway of a turning walk (``agents.eval_v1.window_errors``);
 - *yaw-rate error*: |Δψ / window − mean ω_cmd| over the same windows;
 - *ZMP in support polygon*: share of single-support steps whose measured ZMP lies inside the
   reference's support polygon (the stance foot's rectangle).
@@ -42,18 +44,19 @@ class CommandMetrics:
     yaw_rate_error: float  # rad/s
     zmp_in_support: float  # fraction of single-support steps
     walking_seconds: float  # mean per episode
+    velocity_error_chord: float  # m/s, the measure before 2026-12-15
 
     def row(self, label: str) -> str:
         return (
             f"| {label} | {self.episodes} | {self.falls} ({100 * self.falls / self.episodes:.1f} %) | "
-            f"{self.velocity_error:.4f} | {self.yaw_rate_error:.4f} | {100 * self.zmp_in_support:.1f} % | "
-            f"{self.walking_seconds:.1f} |"
+            f"{self.velocity_error:.4f} | {self.velocity_error_chord:.4f} | {self.yaw_rate_error:.4f} | "
+            f"{100 * self.zmp_in_support:.1f} % | {self.walking_seconds:.1f} |"
         )
 
 
 HEADER = (
-    "| controller | episodes | falls | velocity error (m/s) | yaw-rate error (rad/s) | ZMP in support polygon | "
-    "walking s / episode |\n|---|---|---|---|---|---|---|"
+    "| controller | episodes | falls | velocity error (m/s) | chord (m/s) | yaw-rate error (rad/s) | "
+    "ZMP in support polygon | walking s / episode |\n|---|---|---|---|---|---|---|---|"
 )
 
 
@@ -85,6 +88,7 @@ def run(
         float(np.nanmean(r["yaw_rate_error"])) if np.isfinite(r["yaw_rate_error"]).any() else float("nan"),
         float(r["zin"].sum() / max(r["zn"].sum(), 1)),
         float(np.mean(r["walking_s"])),
+        float(np.nanmean(r["velocity_error_chord"])) if np.isfinite(r["velocity_error_chord"]).any() else float("nan"),
     )
 
 
@@ -92,9 +96,15 @@ BREAKDOWN_BINS = ((0.0, 1.0), (1.0, 2.0), (2.0, 3.0), (3.0, 5.0), (5.0, np.inf))
 
 
 def breakdown(
-    policy: str = "scripted", episodes: int = 100, seed: int = 100, seconds: float = 20.0, window: float = 1.7
+    policy: str = "scripted",
+    episodes: int = 100,
+    seed: int = 100,
+    seconds: float = 20.0,
+    window: float = 1.7,
+    measure: str = "heading",
 ) -> list[dict]:
-    """The velocity error of ``play`` window by window (module doc), for the robot's COG and the reference's;
+    """The velocity error of ``play`` window by window (module doc; ``measure``: ``window_errors``), for the
+    robot's COG and the reference's;
     returns one row per (time-since-change bin, from standing) class."""
     from agents.eval_v1 import window_errors
     from agents.policies import make_policy, policy_env_kwargs
@@ -123,8 +133,8 @@ def breakdown(
     err, since, fromzero = [], [], []
     for i in range(n):
         changes = [0, *(t for t in range(1, steps + 1) if np.any(cmd[t, i] != cmd[t - 1, i]))]
-        ends, robot, _ = window_errors(com[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, dt)
-        _, reference, _ = window_errors(ref[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, dt)
+        ends, robot, _ = window_errors(com[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, dt, measure)
+        _, reference, _ = window_errors(ref[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, dt, measure)
         for t, v in zip(ends, zip(robot, reference, strict=True), strict=True):
             last = max(x for x in changes if x <= t)
             err.append(v)
@@ -168,6 +178,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--constant", default=None, help="vx,vy,wz held for every episode instead of drawn commands")
     ap.add_argument("--window", type=float, default=1.7, help="velocity averaging window (s)")
     ap.add_argument("--breakdown", action="store_true", help="the velocity error by time since a command change")
+    ap.add_argument("--measure", choices=("heading", "chord"), default="heading", help="--breakdown's velocity measure")
     ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE", help="Rh1Walk-v1 arguments (a,b for a range)")
     args = ap.parse_args(argv)
     env_kwargs = {}
@@ -183,7 +194,7 @@ def main(argv: list[str] | None = None) -> None:
             "| since the last change | from standing | share of windows | robot (m/s) | reference (m/s) | "
             "contribution (m/s) |\n|---|---|---|---|---|---|"
         )
-        for r in breakdown(args.policy, args.episodes, args.seed, args.seconds, args.window):
+        for r in breakdown(args.policy, args.episodes, args.seed, args.seconds, args.window, args.measure):
             print(
                 f"| {r['since']} | {r['from_standing']} | {r['share']:.3f} | {r['robot']:.4f} | "
                 f"{r['reference']:.4f} | {r['contribution']:.4f} |"

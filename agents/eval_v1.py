@@ -23,10 +23,12 @@ Conditions (``--conditions``):
 ``dynamics.BatchSimulator`` and the MuJoCo backend), the same seeds, one table with a simulator column
 (the sim-to-sim table of ``docs/sim2sim.md``).
 
-Per controller, condition and simulator (episodes averaged): falls; velocity error |v̄ − v̄_cmd| and yaw-rate error
-over a 1.7 s window (two steps) on the walking time (windows with a non-zero command throughout, until a
-fall); the measured ZMP inside the reference's support polygon (stance sole) in single support; ZMP and
-COG tracking RMS against the reference (horizontal, while on the floor); energy per metre Σ|τ θ̇| Δt / path
+Per controller, condition and simulator (episodes averaged): falls; velocity error |v̄ − v̄_cmd| (v̄ the mean
+COG velocity in the pelvis heading frame over a 1.7 s window, two steps; ``window_errors``) and yaw-rate
+error over the same windows on the walking time (windows with a non-zero command throughout, until a
+fall; ``results.csv`` also has ``velocity_error_chord``, the chord measure of the tables before
+2026-12-15); the measured ZMP inside the reference's support polygon (stance sole) in single support; ZMP
+and COG tracking RMS against the reference (horizontal, while on the floor); energy per metre Σ|τ θ̇| Δt / path
 length. Prints a Markdown table (the seeds named) and writes ``results.csv`` and ``results.json``.
 """
 
@@ -66,6 +68,7 @@ class Row:
     com_rms: float  # m
     energy_per_m: float  # J/m
     simulator: str = "ours"  # the physics backend (rh1_env.physics)
+    velocity_error_chord: float = float("nan")  # m/s, the measure before 2026-12-15 (window_errors)
 
     def markdown(self, simulator: bool = False) -> str:
         sim = f" {self.simulator} |" if simulator else ""
@@ -86,22 +89,50 @@ HEADER_SIM = HEADER.replace("| condition |", "| condition | simulator |", 1).rep
 
 
 def window_errors(
-    com: np.ndarray, yaw: np.ndarray, cmd: np.ndarray, end: int, W: int, dt: float
+    com: np.ndarray,
+    yaw: np.ndarray,
+    cmd: np.ndarray,
+    end: int,
+    W: int,
+    dt: float,
+    measure: str = "heading",
 ) -> tuple[list[int], list[float], list[float]]:
     """One robot's velocity and yaw-rate errors over ``W``-step windows (module doc): for every window ending
-    at t = W … ``end`` whose command (``cmd`` (T, 3)) is non-zero throughout, |COG displacement in the
-    heading frame at mid-window / window − mean command| and |Δψ / window − mean ω_cmd| (``com`` (T, 2),
-    ``yaw`` (T,) unwrapped); returns the window ends and both errors."""
+    at t = W … ``end`` whose command (``cmd`` (T, 3)) is non-zero throughout, |v̄ − mean command| and
+    |Δψ / window − mean ω_cmd| (``com`` (T, 2), ``yaw`` (T,) unwrapped); returns the window ends and both errors.
+
+    ``measure``: how v̄ is taken.
+
+    - ``"heading"`` (the default): the mean over the window of the COG velocity in the pelvis heading
+      frame, v̄ = Σ_k R(ψ̄_k)ᵀ (c_k − c_{k−1}) / (W dt), ψ̄_k the heading at the middle of step k. The
+      command is a velocity in the heading frame, so a robot that follows it exactly, on a straight line
+      or on an arc, scores 0, and it is what the ``velocity_mean`` reward term averages.
+    - ``"chord"`` (the measure before 2026-12-15): the window's COG displacement, rotated into the heading
+      at mid-window, v̄ = R(ψ_mid)ᵀ (c_t − c_{t−W}) / (W dt). On an arc it measures the chord, short of the
+      arc by the factor sin(ωT/2) / (ωT/2) (T the window): 0.0058 m/s at 0.3 m/s and 0.4 rad/s, 1.7 s; and
+      the foot-to-foot sway of a turning walk does not cancel in it (0.017 m/s for the reference itself
+      turning in place at 0.4 rad/s).
+    """
+    if measure not in ("heading", "chord"):
+        raise ValueError(f"measure must be 'heading' or 'chord', got {measure!r}")
+    if measure == "heading":
+        d = np.diff(com, axis=0)
+        h = 0.5 * (yaw[1:] + yaw[:-1])
+        vh = np.stack([np.cos(h) * d[:, 0] + np.sin(h) * d[:, 1], -np.sin(h) * d[:, 0] + np.cos(h) * d[:, 1]], axis=1)
+        sums = np.concatenate([np.zeros((1, 2)), np.cumsum(vh, axis=0)])
     ends, ev, ew = [], [], []
     for t in range(W, end + 1):
         c = cmd[t - W + 1 : t + 1]
         if np.any(np.all(np.abs(c) < 1e-12, axis=1)):
             continue
-        d = com[t] - com[t - W]
-        h = yaw[t - W // 2]
-        vh = np.array([np.cos(h) * d[0] + np.sin(h) * d[1], -np.sin(h) * d[0] + np.cos(h) * d[1]])
+        if measure == "heading":
+            vbar = (sums[t] - sums[t - W]) / (W * dt)
+        else:
+            d = com[t] - com[t - W]
+            h = yaw[t - W // 2]
+            vbar = np.array([np.cos(h) * d[0] + np.sin(h) * d[1], -np.sin(h) * d[0] + np.cos(h) * d[1]]) / (W * dt)
         ends.append(t)
-        ev.append(float(np.linalg.norm(vh / (W * dt) - c[:, :2].mean(axis=0))))
+        ev.append(float(np.linalg.norm(vbar - c[:, :2].mean(axis=0))))
         ew.append(abs((yaw[t] - yaw[t - W]) / (W * dt) - c[:, 2].mean()))
     return ends, ev, ew
 
@@ -184,16 +215,18 @@ def play(
         alive &= ~term
     env.close()
     yaw = np.unwrap(yaw, axis=0)
-    ev_ep, ew_ep, walking = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
+    ev_ep, ec_ep, ew_ep, walking = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan), np.zeros(n)
     for i in range(n):
         _, ev, ew = window_errors(com[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, core.control_dt)
+        _, evc, _ = window_errors(com[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, core.control_dt, "chord")
         if ev:
-            ev_ep[i], ew_ep[i] = np.mean(ev), np.mean(ew)
+            ev_ep[i], ec_ep[i], ew_ep[i] = np.mean(ev), np.mean(evc), np.mean(ew)
         walking[i] = len(ev) * core.control_dt
     return {
         "fell": fallen,
         "walking_s": walking,
         "velocity_error": ev_ep,
+        "velocity_error_chord": ec_ep,
         "yaw_rate_error": ew_ep,
         "zin": zin,
         "zn": zn,
@@ -253,6 +286,7 @@ def evaluate(
                     com_rms=float(np.sqrt(r["ec"].sum() / max(r["ne"].sum(), 1))),
                     energy_per_m=float(r["energy"].sum() / max(r["path"].sum(), 1e-9)),
                     simulator=backend,
+                    velocity_error_chord=float(np.nanmean(r["velocity_error_chord"])),
                 )
             )
     bar.close()

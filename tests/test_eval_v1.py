@@ -34,3 +34,51 @@ def test_cli_runs_and_rejects_bad_arguments(tmp_path) -> None:
         rh1(["eval", "--policy", "no_such_policy", "--episodes", "1", "--seconds", "1", "--out", str(tmp_path)])
     with pytest.raises(SystemExit):
         rh1(["eval", "--conditions", "moon", "--out", str(tmp_path)])
+
+
+def _arc(vx: float, vy: float, wz: float, T: int, dt: float, sway: float = 0.0, stride: float = 1.7):
+    """A COG that follows (vx, vy, ωz) exactly (closed form: velocity R(ψ) (vx, vy), ψ = ωz t), plus a lateral
+    sway of amplitude ``sway`` in the heading frame with period ``stride`` (zero mean over a stride)."""
+    t = np.arange(T + 1) * dt
+    psi = wz * t
+    if abs(wz) > 0:
+        x = (vx * np.sin(psi) + vy * (np.cos(psi) - 1.0)) / wz
+        y = (vx * (1.0 - np.cos(psi)) + vy * np.sin(psi)) / wz
+    else:
+        x, y = vx * t, vy * t
+    s = sway * np.sin(2 * np.pi * t / stride)
+    com = np.stack([x - np.sin(psi) * s, y + np.cos(psi) * s], axis=1)
+    return com, psi, np.tile([vx, vy, wz], (T + 1, 1))
+
+
+def test_window_errors_on_closed_form_arcs() -> None:
+    """A robot on the arc of its command scores 0 in the heading measure; the chord measure counts it short by
+    1 − sin(ωT/2)/(ωT/2) of its speed (T the window), the closed form of a chord against its arc (and turned by
+    the half step between its mid-window heading and the window's middle)."""
+    from agents.eval_v1 import window_errors
+
+    dt, W = 0.02, 85
+    Tw = W * dt
+    for vx, vy, wz in ((0.3, 0.0, 0.4), (0.1, 0.1, -0.3), (0.2, 0.0, 0.0), (0.0, 0.0, 0.4)):
+        com, psi, cmd = _arc(vx, vy, wz, 400, dt)
+        _, ev, ew = window_errors(com, psi, cmd, 400, W, dt)
+        assert max(ev) < 1e-5 and max(ew) < 1e-12, (vx, vy, wz)
+        _, evc, _ = window_errors(com, psi, cmd, 400, W, dt, "chord")
+        half = 0.5 * wz * Tw
+        f = np.sin(half) / half if half else 1.0
+        off = wz * 0.5 * dt  # W is odd: its mid-window heading is half a step from the middle
+        chord = f * np.array([np.cos(off) * vx + np.sin(off) * vy, -np.sin(off) * vx + np.cos(off) * vy])
+        np.testing.assert_allclose(evc, np.hypot(*(chord - [vx, vy])), atol=1e-9)
+        assert abs(np.mean(evc) - (1.0 - f) * np.hypot(vx, vy)) < 0.0002
+    # a sway of ±3 cm over each stride: cancels in the heading measure on a turning walk, not in the chord
+    com, psi, cmd = _arc(0.0, 0.0, 0.4, 400, dt, sway=0.03)
+    _, ev, _ = window_errors(com, psi, cmd, 400, W, dt)
+    _, evc, _ = window_errors(com, psi, cmd, 400, W, dt, "chord")
+    assert max(ev) < 1e-3 < 0.005 < np.mean(evc)
+    # a robot that stands while told to walk is off by its whole command in both
+    still = np.zeros((101, 2))
+    for measure in ("heading", "chord"):
+        _, ev, _ = window_errors(still, np.zeros(101), np.tile([0.2, 0.0, 0.0], (101, 1)), 100, W, dt, measure)
+        np.testing.assert_allclose(ev, 0.2)
+    with pytest.raises(ValueError, match="measure"):
+        window_errors(still, np.zeros(101), np.zeros((101, 3)), 100, W, dt, "mean")
