@@ -1,6 +1,7 @@
 """PPO on Rh1Walk-v1 with rsl_rl (``rsl-rl-lib``: the runner of legged_gym, humanoid-gym, Playground).
 
-    rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch.yaml [--name N] [--iterations K] [--resume CKPT]
+    rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch.yaml [--name N] [--iterations K] [--minutes M]
+        [--resume CKPT]
 
 The env is :class:`rh1_env.rsl_rl_env.RslRlVecEnv`: the native batched Rh1Walk-v1, with an observation
 group ``policy`` for the actor and ``critic`` (the same plus privileged state) for an asymmetric
@@ -203,13 +204,19 @@ def train(
     seed: int | None = None,
     resume: str | Path | None = None,
     progress: bool = True,
+    minutes: float | None = None,
 ) -> Path:
-    """Train (or resume) one rsl_rl PPO run on Rh1Walk-v1; returns its folder (module doc)."""
+    """Train (or resume) one rsl_rl PPO run on Rh1Walk-v1; returns its folder (module doc). ``iterations``,
+    ``seed`` and ``minutes`` override the config's ``max_iterations``, ``seed`` and ``max_minutes``."""
     import torch
     from rsl_rl.runners import OnPolicyRunner
     from tqdm import tqdm
 
     cfg = load_config(config)
+    if minutes is not None:
+        if isinstance(minutes, bool) or not isinstance(minutes, (int, float)) or not minutes > 0:
+            raise ValueError(f"minutes must be a positive number of minutes, got {minutes!r}")
+        cfg["max_minutes"] = float(minutes)
     if iterations is not None:
         cfg["max_iterations"] = int(iterations)
     if seed is not None:
@@ -370,12 +377,15 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of runs (default runs)")
     ap.add_argument("--iterations", type=int, default=None, help="override max_iterations")
     ap.add_argument("--seed", type=int, default=None, help="override seed")
+    ap.add_argument("--minutes", type=float, default=None, help="override max_minutes (this call's training time)")
     ap.add_argument("--resume", type=Path, default=None, help="continue from this checkpoint (model_<it>.pt)")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def run_from_args(args: argparse.Namespace) -> int:
-    run = train(args.config, args.name, args.out, args.iterations, args.seed, args.resume, not args.no_progress)
+    run = train(
+        args.config, args.name, args.out, args.iterations, args.seed, args.resume, not args.no_progress, args.minutes
+    )
     print(f"run: {run}  ({(run / 'train_time.txt').read_text().strip()})")
     print(f"evaluate it:  rh1 eval --policy {run / 'final_model.pt'}")
     return 0

@@ -86,6 +86,16 @@ def test_a_few_iterations_checkpoint_resume_and_the_policy_acts(tmp_path) -> Non
     np.testing.assert_allclose(pol(np.zeros(105)), a[0], atol=1e-5)  # one row vs a batch: float32 products
 
 
+def test_minutes_overrides_max_minutes(tmp_path) -> None:
+    """``--minutes``: the run stops at the first iteration past it and keeps its model; a bad value is named."""
+    run = train({**TINY, "max_iterations": 50}, name="short", out=tmp_path, progress=False, minutes=1e-6)
+    rows = list(csv.DictReader(open(run / "curve.csv")))
+    assert [int(r["iteration"]) for r in rows] == [0]
+    assert (run / "final_model.pt").exists()
+    with pytest.raises(ValueError, match="minutes must be a positive"):
+        train(dict(TINY), name="bad", out=tmp_path, progress=False, minutes=-1.0)
+
+
 @pytest.mark.parametrize(
     ("change", "match"),
     [
