@@ -84,12 +84,17 @@ def run(
     return CommandMetrics(
         episodes,
         int(r["fell"].sum()),
-        float(np.nanmean(r["velocity_error"])) if np.isfinite(r["velocity_error"]).any() else float("nan"),
-        float(np.nanmean(r["yaw_rate_error"])) if np.isfinite(r["yaw_rate_error"]).any() else float("nan"),
+        _mean(r["velocity_error"]),
+        _mean(r["yaw_rate_error"]),
         float(r["zin"].sum() / max(r["zn"].sum(), 1)),
         float(np.mean(r["walking_s"])),
-        float(np.nanmean(r["velocity_error_chord"])) if np.isfinite(r["velocity_error_chord"]).any() else float("nan"),
+        _mean(r["velocity_error_chord"]),
     )
+
+
+def _mean(x: np.ndarray) -> float:
+    """The mean over the episodes with walking time (NaN where none has)."""
+    return float(np.nanmean(x)) if np.isfinite(x).any() else float("nan")
 
 
 BREAKDOWN_BINS = ((0.0, 1.0), (1.0, 2.0), (2.0, 3.0), (3.0, 5.0), (5.0, np.inf))
