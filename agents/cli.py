@@ -244,6 +244,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--timesteps", type=int, default=None, help="sb3: override total_timesteps")
     t.add_argument("--iterations", type=int, default=None, help="rsl_rl, rllib: override max_iterations")
     t.add_argument("--seed", type=int, default=None, help="override seed")
+    t.add_argument("--minutes", type=float, default=None,
+                   help="rsl_rl: override max_minutes (this call's training time, e.g. a resumed run's extra time)")
     t.add_argument("--resume", type=Path, default=None,
                    help="continue from a checkpoint (.zip sb3, .pt rsl_rl, a checkpoint folder rllib)")
     t.add_argument("--num-env-runners", type=int, default=None, help="rllib: override num_env_runners (Ray actors)")
@@ -268,6 +270,8 @@ def _train(args: argparse.Namespace) -> int:
     trainer = args.trainer or {"rsl_rl": "rsl_rl", "rllib": "rllib"}.get(folder, "sb3")
     if trainer != "rllib" and (args.num_env_runners is not None or args.address is not None):
         raise SystemExit("--num-env-runners and --address are for --engine rllib")
+    if trainer != "rsl_rl" and args.minutes is not None:
+        raise SystemExit("--minutes is for --trainer rsl_rl")
     if trainer == "rllib":
         from agents import train_rllib as mod
 

@@ -383,9 +383,9 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def run_from_args(args: argparse.Namespace) -> int:
-    run = train(
-        args.config, args.name, args.out, args.iterations, args.seed, args.resume, not args.no_progress, args.minutes
-    )
+    minutes = getattr(args, "minutes", None)
+    run = train(args.config, args.name, args.out, args.iterations, args.seed, args.resume, not args.no_progress,
+                minutes)
     print(f"run: {run}  ({(run / 'train_time.txt').read_text().strip()})")
     print(f"evaluate it:  rh1 eval --policy {run / 'final_model.pt'}")
     return 0

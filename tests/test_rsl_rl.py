@@ -8,6 +8,7 @@ import csv
 import numpy as np
 import pytest
 import torch
+import yaml
 
 pytest.importorskip("rsl_rl")
 
@@ -94,6 +95,15 @@ def test_minutes_overrides_max_minutes(tmp_path) -> None:
     assert (run / "final_model.pt").exists()
     with pytest.raises(ValueError, match="minutes must be a positive"):
         train(dict(TINY), name="bad", out=tmp_path, progress=False, minutes=-1.0)
+    # the same through the CLI; a trainer without it says so
+    from agents.cli import main as rh1
+
+    (tmp_path / "tiny.yaml").write_text(yaml.safe_dump({**TINY, "max_iterations": 50}))
+    args = ["train", "--trainer", "rsl_rl", "--config", str(tmp_path / "tiny.yaml"), "--name", "cli"]
+    assert rh1([*args, "--out", str(tmp_path), "--minutes", "1e-6", "--no-progress"]) == 0
+    assert len(list(csv.DictReader(open(tmp_path / "cli" / "curve.csv")))) == 1
+    with pytest.raises(SystemExit, match="--minutes is for --trainer rsl_rl"):
+        rh1(["train", "--trainer", "sb3", "--minutes", "1"])
 
 
 @pytest.mark.parametrize(
