@@ -88,6 +88,12 @@ HEADER = (
 HEADER_SIM = HEADER.replace("| condition |", "| condition | simulator |", 1).replace("|---|", "|---|---|", 1)
 
 
+def _in_heading(d: np.ndarray, h: np.ndarray | float) -> np.ndarray:
+    """Horizontal vectors ``d`` (…, 2) in the frame of heading ``h`` (…): R(h)ᵀ d."""
+    c, s = np.cos(h), np.sin(h)
+    return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], axis=-1)
+
+
 def window_errors(
     com: np.ndarray,
     yaw: np.ndarray,
@@ -116,9 +122,7 @@ def window_errors(
     if measure not in ("heading", "chord"):
         raise ValueError(f"measure must be 'heading' or 'chord', got {measure!r}")
     if measure == "heading":
-        d = np.diff(com, axis=0)
-        h = 0.5 * (yaw[1:] + yaw[:-1])
-        vh = np.stack([np.cos(h) * d[:, 0] + np.sin(h) * d[:, 1], -np.sin(h) * d[:, 0] + np.cos(h) * d[:, 1]], axis=1)
+        vh = _in_heading(np.diff(com, axis=0), 0.5 * (yaw[1:] + yaw[:-1]))
         sums = np.concatenate([np.zeros((1, 2)), np.cumsum(vh, axis=0)])
     ends, ev, ew = [], [], []
     for t in range(W, end + 1):
@@ -128,9 +132,7 @@ def window_errors(
         if measure == "heading":
             vbar = (sums[t] - sums[t - W]) / (W * dt)
         else:
-            d = com[t] - com[t - W]
-            h = yaw[t - W // 2]
-            vbar = np.array([np.cos(h) * d[0] + np.sin(h) * d[1], -np.sin(h) * d[0] + np.cos(h) * d[1]]) / (W * dt)
+            vbar = _in_heading(com[t] - com[t - W], yaw[t - W // 2]) / (W * dt)
         ends.append(t)
         ev.append(float(np.linalg.norm(vbar - c[:, :2].mean(axis=0))))
         ew.append(abs((yaw[t] - yaw[t - W]) / (W * dt) - c[:, 2].mean()))

@@ -49,6 +49,12 @@ RUNNER_KEYS = {"num_steps_per_env", "save_interval", "obs_groups", "algorithm", 
 CURVE_FIELDS = ("iteration", "wall_s", "env_steps", "mean_return", "mean_length", "fell", "episodes")
 
 
+def _check_minutes(value: Any, name: str, alternative: str = "") -> None:
+    """ValueError naming ``name`` unless ``value`` is a positive number of minutes (NaN is not)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+        raise ValueError(f"{name} must be a positive number of minutes{alternative}, got {value!r}")
+
+
 def load_config(path: str | Path | dict | None = None) -> dict:
     """An rsl_rl run's YAML (or the same dict), checked, defaults filled in; errors name the field."""
     if isinstance(path, dict):
@@ -72,9 +78,8 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         "max_minutes": None,
         **cfg,
     }
-    mm = out["max_minutes"]
-    if mm is not None and (isinstance(mm, bool) or not isinstance(mm, (int, float)) or mm <= 0):
-        raise ValueError(f"{where}: max_minutes must be a positive number of minutes or null, got {mm!r}")
+    if out["max_minutes"] is not None:
+        _check_minutes(out["max_minutes"], f"{where}: max_minutes", " or null")
     for key in ("seed", "n_envs", "max_iterations", "max_episode_length", "torch_threads"):
         v = out[key]
         if isinstance(v, bool) or not isinstance(v, int) or v < (0 if key == "seed" else 1):
@@ -214,8 +219,7 @@ def train(
 
     cfg = load_config(config)
     if minutes is not None:
-        if isinstance(minutes, bool) or not isinstance(minutes, (int, float)) or not minutes > 0:
-            raise ValueError(f"minutes must be a positive number of minutes, got {minutes!r}")
+        _check_minutes(minutes, "minutes")
         cfg["max_minutes"] = float(minutes)
     if iterations is not None:
         cfg["max_iterations"] = int(iterations)
