@@ -524,18 +524,6 @@ class RllibPolicy:
         return a.reshape((*np.shape(obs)[:-1], a.shape[-1]))
 
 
-def add_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="YAML (default configs/rllib/ppo.yaml)")
-    ap.add_argument("--name", default=None, help="run name: runs/<name>/ (default: rllib_<the config's name>)")
-    ap.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of runs (default runs)")
-    ap.add_argument("--iterations", type=int, default=None, help="override max_iterations")
-    ap.add_argument("--seed", type=int, default=None, help="override seed")
-    ap.add_argument("--resume", type=Path, default=None, help="continue from this checkpoint folder")
-    ap.add_argument("--num-env-runners", type=int, default=None, help="override num_env_runners")
-    ap.add_argument("--address", default=None, help="Ray cluster to join (auto: ray start's); default: a local one")
-    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
-
-
 def run_from_args(args: argparse.Namespace) -> int:
     try:
         import ray

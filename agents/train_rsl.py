@@ -375,21 +375,10 @@ class RslRlPolicy:
         return a.numpy().astype(np.float64).reshape((*np.shape(obs)[:-1], 21))
 
 
-def add_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="YAML (default configs/rsl_rl/scratch.yaml)")
-    ap.add_argument("--name", default=None, help="run name: runs/<name>/ (default: rsl_<the config's name>)")
-    ap.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of runs (default runs)")
-    ap.add_argument("--iterations", type=int, default=None, help="override max_iterations")
-    ap.add_argument("--seed", type=int, default=None, help="override seed")
-    ap.add_argument("--minutes", type=float, default=None, help="override max_minutes (this call's training time)")
-    ap.add_argument("--resume", type=Path, default=None, help="continue from this checkpoint (model_<it>.pt)")
-    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
-
-
 def run_from_args(args: argparse.Namespace) -> int:
-    minutes = getattr(args, "minutes", None)
-    run = train(args.config, args.name, args.out, args.iterations, args.seed, args.resume, not args.no_progress,
-                minutes)
+    run = train(
+        args.config, args.name, args.out, args.iterations, args.seed, args.resume, not args.no_progress, args.minutes
+    )
     print(f"run: {run}  ({(run / 'train_time.txt').read_text().strip()})")
     print(f"evaluate it:  rh1 eval --policy {run / 'final_model.pt'}")
     return 0
