@@ -11,9 +11,18 @@
 
 from __future__ import annotations
 
+import os
 import sys
 import threading
 import time
+
+# While typing, numba builds an error message for every overload it tries and rejects (thousands
+# per kernel: each array access tries the templates of ``getitem`` in turn), and with highlighting
+# on it wraps each in colorama's stream set-up. Its documented switch, read when numba is first
+# imported (``dynamics`` is imported before numba here), turns that off: the messages lose their
+# bold face, a first run compiles about a tenth faster (docs/simulator.md). A value set by the
+# user is kept.
+os.environ.setdefault("NUMBA_DISABLE_ERROR_MESSAGE_HIGHLIGHTING", "1")
 
 PREFIX = "rh1-walk:"
 _PACKAGES = ("dynamics", "rh1_env", "agents", "rh1_lanes_")
@@ -61,6 +70,7 @@ class Progress:
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self.done = 0
         self.t0 = time.perf_counter()
+        self.t_end: float | None = None  # when the last item was done (the line stops its clock there)
         self._lock = threading.Lock()
         self._threads: list[threading.Thread] = []
         self._stop = threading.Event()
@@ -72,10 +82,13 @@ class Progress:
             t.start()
             self._threads.append(t)
 
+    def _elapsed(self) -> float:
+        return (time.perf_counter() if self.t_end is None else self.t_end) - self.t0
+
     def _line(self) -> str:
         return (
             f"{PREFIX} compiling {self.label} (first run only, about {self.eta:.0f} s) "
-            f"[{self.done}/{self.total}] {time.perf_counter() - self.t0:.0f} s"
+            f"[{self.done}/{self.total}] {self._elapsed():.0f} s"
         )
 
     def _write(self, text: str, end: str = "") -> None:
@@ -93,6 +106,8 @@ class Progress:
     def advance(self, n: int = 1) -> None:
         with self._lock:
             self.done = min(self.total, self.done + n)
+            if self.done == self.total and self.t_end is None:
+                self.t_end = time.perf_counter()
 
     def watch(self, stream) -> None:
         """Count the lines a worker process writes (one per compiled kernel) in a reader thread."""
@@ -106,6 +121,8 @@ class Progress:
         self._threads.append(t)
 
     def close(self) -> None:
+        if self._stop.is_set():  # abandoned
+            return
         self._stop.set()
         for t in self._threads:
             t.join(timeout=1.0)
@@ -114,7 +131,13 @@ class Progress:
             if self.tty:
                 self._write(self._line(), end="\n")
             else:
-                self._write(f"{PREFIX} compiled {self.label} in {time.perf_counter() - self.t0:.0f} s", end="\n")
+                self._write(f"{PREFIX} compiled {self.label} in {self._elapsed():.0f} s", end="\n")
+
+    def abandon(self) -> None:
+        """Stop redrawing without a last line (the work was stopped, not done)."""
+        if not self._stop.is_set():
+            self._stop.set()
+            _state["quiet"] -= 1
 
 
 def progress(label: str, total: int, eta: float) -> Progress:

@@ -39,6 +39,7 @@ RK4 batches run the scalar kernels.
 from __future__ import annotations
 
 import ast
+import atexit
 import hashlib
 import importlib.util
 import math
@@ -1065,8 +1066,8 @@ for job in jobs:
 
 
 def compile_jobs() -> int:
-    """Processes that compile a new program's kernels together: ``$RH1_WALK_COMPILE_JOBS``, else the
-    CPU count (at most 4); 1 compiles them in this process alone."""
+    """Worker processes that compile a new program's kernels: ``$RH1_WALK_COMPILE_JOBS``, else the
+    CPU count (at most 4); 1 compiles them in this process alone, at the program's first call."""
     env = os.environ.get("RH1_WALK_COMPILE_JOBS")
     try:
         n = int(env) if env else min(os.cpu_count() or 1, 4)
@@ -1083,98 +1084,130 @@ def _is_cached(disp) -> bool:
         return False
 
 
-def _compile_kernels(mod, prog: LaneProgram, path: Path, name: str) -> None:
-    """Compile the kernels of a new program (a first run) in ``compile_jobs()`` processes, with a
-    progress line on stderr; run_block then links them from numba's cache.
+class _Compile:
+    """The worker processes compiling a new program's kernels into numba's cache, and their progress
+    line; :meth:`wait` joins them (the first call of the program waits there)."""
 
-    Each kernel is an ordinary ``cache=True`` function: a worker writes its machine code to the
-    cache and the linking compile of run_block loads it from there. If a worker fails, run_block
-    compiles what is missing itself (slower, same result)."""
-    import subprocess
+    def __init__(self, prog: LaneProgram, path: Path, name: str) -> None:
+        import subprocess
 
-    from .firstrun import progress
+        from .firstrun import progress
 
-    jobs = [(k.name, _SIG_KERNEL, len(k.body) + len(k.pre) + len(k.guard)) for k in prog.kernels]
-    if prog.others:
-        jobs.append(("contact_scalar", _SIG_CONTACT, 80))
-    jobs.append(("push_block", _SIG_PUSH, 30))
-    n = min(compile_jobs(), len(jobs))
-    shares: list[list[tuple[str, str, int]]] = [[] for _ in range(n)]
-    load = [0] * n
-    for job in sorted(jobs, key=lambda j: -j[2]):  # longest first, to the least loaded share
-        i = load.index(min(load))
-        shares[i].append(job)
-        load[i] += job[2]
-    eta = _SECONDS_PER_LINE * max(load) + (3.0 if n > 1 else 0.0) + 5.0
-    bar = progress("the substep kernels for this model", len(jobs), eta)
-    workers = []
-    for share in shares[1:]:
+        jobs = [(k.name, _SIG_KERNEL, len(k.body) + len(k.pre) + len(k.guard)) for k in prog.kernels]
+        if prog.others:
+            jobs.append(("contact_scalar", _SIG_CONTACT, 80))
+        jobs.append(("push_block", _SIG_PUSH, 30))
+        n = min(compile_jobs(), len(jobs))
+        shares: list[list[tuple[str, str, int]]] = [[] for _ in range(n)]
+        load = [0] * n
+        for job in sorted(jobs, key=lambda j: -j[2]):  # longest first, to the least loaded share
+            i = load.index(min(load))
+            shares[i].append(job)
+            load[i] += job[2]
+        # the workers share the cores with this process, which compiles the env's own kernels meanwhile
+        eta = _SECONDS_PER_LINE * max(load) * (1.3 if n > 1 else 1.0) + 5.0
+        self.bar = progress("the substep kernels for this model", len(jobs), eta)
+        self.workers: list = []
+        self.left: list[tuple[str, str, int]] = []  # compiled here at the first call: no worker took them
+        if n == 1:  # one job: no workers, this process compiles them all at the first call
+            self.left, shares = shares[0], []
+        for share in shares:
+            try:
+                w = subprocess.Popen(
+                    [sys.executable, "-c", _WORKER, str(path), name, *(f"{f}={s}" for f, s, _ in share)],
+                    stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                )
+            except OSError:
+                self.left += share
+                continue
+            self.workers.append(w)
+            self.bar.watch(w.stdout)
+
+    def wait(self, mod) -> None:
+        """Compile what no worker took here, wait for the workers, close the progress line."""
         try:
-            w = subprocess.Popen([sys.executable, "-c", _WORKER, str(path), name, *(f"{f}={s}" for f, s, _ in share)],
-                                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-        except OSError:
-            shares[0] += share  # no processes here: compile that share too
-            continue
-        workers.append(w)
-        bar.watch(w.stdout)
-    try:
-        from numba.core.sigutils import normalize_signature
+            from numba.core.sigutils import normalize_signature
 
-        for fn, sig, _ in shares[0]:
-            # argument types, not the string: numba's cache index is keyed by what compile() is given
-            getattr(mod, fn).compile(tuple(normalize_signature(sig)[0]))
-            bar.advance()
-        for w in workers:
-            w.wait()
-    finally:
-        for w in workers:
+            for fn, sig, _ in self.left:
+                # argument types, not the string: numba's cache index is keyed by what compile() is given
+                getattr(mod, fn).compile(tuple(normalize_signature(sig)[0]))
+                self.bar.advance()
+            for w in self.workers:
+                w.wait()
+        finally:
+            self.kill()
+            self.bar.close()
+
+    def kill(self) -> None:
+        for w in self.workers:
             if w.poll() is None:
                 w.kill()
-        bar.close()
+                w.wait()
 
 
-def load_program(prog: LaneProgram):
+_PENDING: dict[str, _Compile] = {}
+
+
+@atexit.register
+def _stop_workers() -> None:
+    """A process that ends before its program's first call takes its compile workers with it."""
+    for c in _PENDING.values():
+        c.kill()
+        c.bar.abandon()
+
+
+def load_program(prog: LaneProgram, wait: bool = True):
     """The compiled module of ``prog`` (written to the kernel cache by the hash of its source).
 
-    On a first run (nothing in numba's cache for it) the kernels are compiled in parallel processes
-    (:func:`compile_jobs`) with a progress line, before the first call links them."""
+    On a first run (nothing in numba's cache for it) its kernels are compiled by
+    :func:`compile_jobs` worker processes, with a progress line, and the first call links them
+    from the cache. ``wait=False`` returns while they work (:func:`program_for` waits), so that
+    this process can compile other things meanwhile (the simulator starts them at construction)."""
     src = prog.source()
     key = hashlib.sha1(src.encode()).hexdigest()[:16]
     mod = _LOADED.get(key)
-    if mod is not None:
-        return mod
-    d = kernel_dir()
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-    except OSError:  # a read-only home: compile in the temporary directory instead
-        d = Path(tempfile.gettempdir()) / "rh1_walk_kernels"
-        d.mkdir(parents=True, exist_ok=True)
-    path = d / f"lanes_{key}.py"
-    if not path.exists() or path.read_text() != src:
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(src)
-        os.replace(tmp, path)
-    name = f"rh1_lanes_{key}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    if not _is_cached(mod.run_block):
-        _compile_kernels(mod, prog, path, name)
-    _LOADED[key] = mod
+    if mod is None:
+        d = kernel_dir()
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+        except OSError:  # a read-only home: compile in the temporary directory instead
+            d = Path(tempfile.gettempdir()) / "rh1_walk_kernels"
+            d.mkdir(parents=True, exist_ok=True)
+        path = d / f"lanes_{key}.py"
+        if not path.exists() or path.read_text() != src:
+            tmp = path.with_suffix(f".{os.getpid()}.tmp")
+            tmp.write_text(src)
+            os.replace(tmp, path)
+        name = f"rh1_lanes_{key}"
+        spec = importlib.util.spec_from_file_location(name, path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+        if not _is_cached(mod.run_block):
+            _PENDING[key] = _Compile(prog, path, name)
+        _LOADED[key] = mod
+    if wait and key in _PENDING:
+        _PENDING.pop(key).wait(mod)
     return mod
+
+
+def compiling() -> bool:
+    """Whether worker processes are still compiling a program that has not been called yet."""
+    return bool(_PENDING)
 
 
 _PROGRAMS: dict[bytes, tuple[object, int]] = {}
 
 
 def program_for(model: Model, groups: np.ndarray, group_sphere: np.ndarray, cp_local: np.ndarray,
-                cp_foot: np.ndarray, single: bool = False) -> tuple[object, int]:
+                cp_foot: np.ndarray, single: bool = False, wait: bool = True) -> tuple[object, int]:
     """(compiled module, n_slots) for a model and contact set, generated once per process.
 
     ``single``: the program for one robot (:class:`~dynamics.simulator.Simulator`): the same
     layout and operations, lane 0 only, without the lane loops, so that it compiles in far less
-    time (no vector bodies and remainders); its numbers are those of any lane of a batch."""
+    time (no vector bodies and remainders); its numbers are those of any lane of a batch.
+    ``wait=False``: on a first run, return while the workers compile (:func:`load_program`); a
+    later call with ``wait=True`` (the default) waits for them."""
     h = hashlib.sha1(b"single" if single else b"lanes")
     for a in (model.topology, model.body_kin, model.gravity, groups, group_sphere, cp_local, cp_foot):
         h.update(np.ascontiguousarray(a).tobytes())
@@ -1183,7 +1216,10 @@ def program_for(model: Model, groups: np.ndarray, group_sphere: np.ndarray, cp_l
     hit = _PROGRAMS.get(key)
     if hit is None:
         prog = LaneProgram(model, groups, group_sphere, cp_local, cp_foot, single)
-        hit = _PROGRAMS[key] = (load_program(prog), prog.n_slots)
+        hit = _PROGRAMS[key] = (load_program(prog, wait), prog.n_slots)
+    elif wait:
+        for k in [k for k in _PENDING if _LOADED[k] is hit[0]]:
+            _PENDING.pop(k).wait(hit[0])
     return hit
 
 

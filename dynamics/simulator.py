@@ -180,11 +180,6 @@ class BatchSimulator:
         self.jparams[:, JP_DAMPING] = m.damping
         self.jparams[:, JP_LOWER] = m.q_lower
         self.jparams[:, JP_UPPER] = m.q_upper
-        # Joint stops tuned per joint from its apparent inertia I_j = M_jj at home (the
-        # composite inertia of its subtree about its axis): natural frequency ω, ratio ζ.
-        I_j = np.diag(crba(m, m.create_data(), m.neutral_configuration()))[6:]
-        self.jparams[:, JP_KLIM] = I_j * cfg.limit_frequency**2
-        self.jparams[:, JP_DLIM] = 2.0 * cfg.limit_damping_ratio * I_j * cfg.limit_frequency
         self.tau_ff = np.zeros((n, nj))
         self.q_target = np.zeros((n, nj))
         self.push_wrench = np.zeros((n, nb, 6))
@@ -213,10 +208,18 @@ class BatchSimulator:
             fid = m.frame_id(name)
             T = m.frame_placement[fid]
             self._foot_frames[k] = np.concatenate([[m.frame_parent[fid]], T[:3, :3].ravel(), T[:3, 3]])
+        self.simd = bool(simd)
+        self._lanes = None  # generated Euler kernels, linked at the first Euler step
+        if self.integrator == "euler" and self.simd:
+            # a first run: their worker processes compile while this process goes on (lanes.load_program)
+            program_for(m, self._groups, self._group_sphere, self._cp_local, self._cp_foot, single=n == 1, wait=False)
+        # Joint stops tuned per joint from its apparent inertia I_j = M_jj at home (the
+        # composite inertia of its subtree about its axis): natural frequency ω, ratio ζ.
+        I_j = np.diag(crba(m, m.create_data(), m.neutral_configuration()))[6:]
+        self.jparams[:, JP_KLIM] = I_j * cfg.limit_frequency**2
+        self.jparams[:, JP_DLIM] = 2.0 * cfg.limit_damping_ratio * I_j * cfg.limit_frequency
         # Per-robot measurements at the reported state (MEAS_* layout), written by every step.
         self.measurements = np.zeros((n, MEAS_FEET + 7 * nf))
-        self.simd = bool(simd)
-        self._lanes = None  # generated Euler kernels, built at the first Euler step
         self.reset()
 
     # -- state ----------------------------------------------------------------

@@ -13,7 +13,13 @@ Importing ``rh1_env`` registers ``Rh1Walk-v0`` (one precomputed gait per episode
 
 from __future__ import annotations
 
+import os
+
 from gymnasium.envs.registration import register, registry
+
+# numba's error-message highlighting off before numba is first imported (a submodule of this
+# package may import it before ``dynamics``): the reason is in ``dynamics.firstrun``.
+os.environ.setdefault("NUMBA_DISABLE_ERROR_MESSAGE_HIGHLIGHTING", "1")
 
 MAX_EPISODE_STEPS = 1500  # 30 s at 50 Hz: longer than the longest default gait
 

@@ -48,9 +48,11 @@ ev.register("numba:compile", L())
 model = dyn.load_model_from_string('''{TINY_URDF}''')
 sim = dyn.Simulator(model, config={{"contacts": {{"frames": [], "bodies": False}},
                                    "simulation": {{"integrator": "euler"}}}})
+from dynamics import lanes
+print("PENDING", lanes.compiling())  # the workers compile while this process goes on
 sim.set_pd_gains(20.0, 1.0)
 sim.step(None, 5, q_target=[0.3, -0.2])
-print("OWN", len(own))
+print("OWN", len(own), "PENDING", lanes.compiling())
 """
 
 
@@ -110,6 +112,8 @@ def test_single_robot_program_gives_a_batch_lanes_numbers() -> None:
 
 
 def test_first_run_compiles_in_workers_with_a_progress_line_and_a_cached_run_is_silent(tmp_path: Path) -> None:
+    """A first run's kernels are compiled by worker processes started at construction (this process
+    goes on meanwhile) and linked from numba's cache at the first step; a cached run is silent."""
     env = {
         **os.environ,
         "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
@@ -128,6 +132,19 @@ def test_first_run_compiles_in_workers_with_a_progress_line_and_a_cached_run_is_
     assert "rh1-walk: compiled the substep kernels" in first.stderr
     mod = next(iter((tmp_path / "rh1" / "kernels").glob("lanes_*.py")))
     total = open(mod).read().count("\ndef k_")
-    own = int(first.stdout.split("OWN")[1])
-    assert 0 < own < total  # the worker's share came from the cache, not compiled again here
-    assert "rh1-walk:" not in second.stderr and "OWN 0" in second.stdout
+    assert total > 0 and "PENDING True" in first.stdout  # construction returned while the workers compiled
+    # every kernel came from the workers' cache entries, none was compiled again here, and the first
+    # step waited for them
+    assert "OWN 0 PENDING False" in first.stdout
+    assert "rh1-walk:" not in second.stderr and "PENDING False" in second.stdout and "OWN 0" in second.stdout
+
+
+@pytest.mark.parametrize("first", ["rh1_env.gait.online", "rh1_env.recorder", "dynamics"])
+def test_numba_error_highlighting_is_off_whatever_is_imported_first(first: str) -> None:
+    """The compile-time switch of ``dynamics.firstrun`` takes effect before numba's first import on every
+    import path into the packages (a submodule of rh1_env imports numba before dynamics)."""
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_DISABLE_ERROR_MESSAGE_HIGHLIGHTING"}
+    code = f"import {first}\nimport numba.core.errors as e\nprint(type(e.termcolor()).__name__)"
+    r = subprocess.run([sys.executable, "-c", code], cwd=REPO, env=env, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "NOPColorScheme"
