@@ -8,7 +8,8 @@ group ``policy`` for the actor and ``critic`` (the same plus privileged state) f
 critic. The YAML has three parts (``configs/rsl_rl/*.yaml`` document every field):
 
 - run fields: ``seed``, ``n_envs``, ``max_iterations``, ``max_episode_length``, ``torch_threads``,
-  ``init_at_random_ep_len``;
+  ``init_at_random_ep_len``, ``mujoco_envs`` (the last this many of the ``n_envs`` robots simulated by MuJoCo,
+  the others by ours: one policy trained on a mixed batch, :func:`rh1_env.rsl_rl_env.make_mixed`; default 0);
 - ``env``: Rh1Walk-v1 keyword arguments (``configs/env.yaml`` fields: ``action_mode``,
   ``reference_init``, reward weights, pushes …);
 - ``runner``: rsl_rl's own ``OnPolicyRunner`` train config, passed as it is (``num_steps_per_env``,
@@ -44,6 +45,7 @@ RUN_KEYS = {
     "max_episode_length",
     "torch_threads",
     "init_at_random_ep_len",
+    "mujoco_envs",
 }
 RUNNER_KEYS = {"num_steps_per_env", "save_interval", "obs_groups", "algorithm", "actor", "critic"}
 CURVE_FIELDS = ("iteration", "wall_s", "env_steps", "mean_return", "mean_length", "fell", "episodes")
@@ -76,6 +78,7 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         "torch_threads": 2,
         "init_at_random_ep_len": True,
         "max_minutes": None,
+        "mujoco_envs": 0,
         **cfg,
     }
     if out["max_minutes"] is not None:
@@ -85,6 +88,11 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         if isinstance(v, bool) or not isinstance(v, int) or v < (0 if key == "seed" else 1):
             kind = "non-negative" if key == "seed" else "positive"
             raise ValueError(f"{where}: {key} must be a {kind} integer, got {v!r}")
+    k = out["mujoco_envs"]
+    if isinstance(k, bool) or not isinstance(k, int) or not 0 <= k <= out["n_envs"]:
+        raise ValueError(f"{where}: mujoco_envs must be an integer in [0, n_envs = {out['n_envs']}], got {k!r}")
+    if k and "backend" in (out.get("env") or {}):
+        raise ValueError(f"{where}: env.backend and mujoco_envs exclude each other (mujoco_envs sets each robot's)")
     if not isinstance(out["init_at_random_ep_len"], bool):
         raise ValueError(f"{where}: init_at_random_ep_len must be true or false")
     for key in ("env", "runner"):
@@ -120,9 +128,18 @@ def _env_kwargs(env: dict) -> dict:
 
 
 def make_env(cfg: dict, n_envs: int | None = None, seed: int | None = None):
-    from rh1_env.rsl_rl_env import RslRlVecEnv
+    """The run's rsl_rl ``VecEnv``: ``n_envs`` robots, the last ``mujoco_envs`` on MuJoCo (a mixed batch)."""
+    from rh1_env.rsl_rl_env import RslRlVecEnv, make_mixed
 
     n = int(cfg["n_envs"] if n_envs is None else n_envs)
+    if cfg.get("mujoco_envs", 0):
+        return make_mixed(
+            n,
+            min(int(cfg["mujoco_envs"]), n),
+            seed=int(cfg["seed"] if seed is None else seed),
+            max_episode_length=int(cfg["max_episode_length"]),
+            **_env_kwargs(cfg["env"]),
+        )
     return RslRlVecEnv(
         n,
         seed=int(cfg["seed"] if seed is None else seed),

@@ -18,10 +18,14 @@ last observation). ``episode_length_buf`` is the time-limit counter, so the runn
 (``/reward/<term>``, per step) and, for the episodes that ended, ``/episode/fell`` (1 fell, 0 timed out).
 Same seed, same numbers: the environment is deterministic; torch on the CPU is too for a given thread
 count.
+
+:func:`make_mixed` makes a mixed batch, some robots on our simulator and the others on MuJoCo, as one
+``VecEnv`` (:class:`ConcatVecEnv`): each robot has the numbers it has in a batch of its own simulator (tested).
 """
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
@@ -122,4 +126,99 @@ class RslRlVecEnv(VecEnv):
         self.venv.close()
 
 
-__all__ = ["PRIVILEGED", "PRIVILEGED_SIZE", "RslRlVecEnv"]
+class ConcatVecEnv(VecEnv):
+    """Several :class:`RslRlVecEnv` as one rsl_rl ``VecEnv``, robots in order: a mixed batch, e.g. most robots
+    on our simulator and some on MuJoCo (``envs[k].core.sim``), trained by one policy (``docs/sim2sim.md``).
+
+    Each part steps its own robots with its own slice of the actions; observations, rewards, dones,
+    ``time_outs`` and ``final_obs`` are the parts' in order, ``extras["log"]`` the per-robot reward terms of
+    every robot and ``/episode/fell`` of every ended episode. ``episode_length_buf`` reads as the parts'
+    counters in order and, set (the runner's ``init_at_random_ep_len``), sets each part's slice. The parts
+    must share the action size, episode length and device. :func:`make_mixed` seeds them so that robot i
+    has the seed it would have at index i of one batch."""
+
+    def __init__(self, envs: list[RslRlVecEnv]) -> None:
+        if not envs:
+            raise ValueError("ConcatVecEnv needs at least one env")
+        first = envs[0]
+        for k, e in enumerate(envs[1:], 1):
+            for attr in ("num_actions", "max_episode_length", "device"):
+                if getattr(e, attr) != getattr(first, attr):
+                    raise ValueError(
+                        f"envs[{k}].{attr} is {getattr(e, attr)!r}, envs[0].{attr} is {getattr(first, attr)!r}: "
+                        "the parts of a ConcatVecEnv must agree"
+                    )
+        self.envs = list(envs)
+        self.num_envs = sum(e.num_envs for e in envs)
+        self.num_actions = first.num_actions
+        self.max_episode_length = first.max_episode_length
+        self.device = first.device
+        self.cfg = {"parts": [e.cfg for e in envs], "seed": first.cfg["seed"]}
+        bounds = np.cumsum([0] + [e.num_envs for e in envs]).tolist()
+        self._slices = [slice(a, b) for a, b in itertools.pairwise(bounds)]
+
+    @property
+    def episode_length_buf(self) -> torch.Tensor:  # type: ignore[override]
+        return torch.cat([e.episode_length_buf for e in self.envs])
+
+    @episode_length_buf.setter
+    def episode_length_buf(self, value: torch.Tensor) -> None:
+        if value.shape != (self.num_envs,):
+            raise ValueError(f"episode_length_buf must have shape ({self.num_envs},), got {tuple(value.shape)}")
+        for e, sl in zip(self.envs, self._slices, strict=True):
+            e.episode_length_buf = value[sl].clone()
+
+    def get_observations(self) -> TensorDict:
+        return torch.cat([e.get_observations() for e in self.envs])
+
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        outs = [e.step(actions[sl]) for e, sl in zip(self.envs, self._slices, strict=True)]
+        obs = torch.cat([o[0] for o in outs])
+        extras: dict[str, Any] = {"time_outs": torch.cat([o[3]["time_outs"] for o in outs])}
+        if any("final_obs" in o[3] for o in outs):  # a part without ended robots: its observation stands in
+            extras["final_obs"] = torch.cat([o[3].get("final_obs", o[0]) for o in outs])
+        log: dict[str, torch.Tensor] = {}
+        for o in outs:
+            for k, v in o[3]["log"].items():
+                log[k] = torch.cat([log[k], v]) if k in log else v
+        extras["log"] = log
+        return obs, torch.cat([o[1] for o in outs]), torch.cat([o[2] for o in outs]), extras
+
+    def close(self) -> None:
+        for e in self.envs:
+            e.close()
+
+
+def make_mixed(
+    num_envs: int,
+    mujoco_envs: int,
+    seed: int = 0,
+    max_episode_length: int = MAX_EPISODE_STEPS_V1,
+    **env_kwargs: Any,
+) -> VecEnv:
+    """``num_envs`` robots, the last ``mujoco_envs`` of them simulated by MuJoCo and the others by ours, as
+    one rsl_rl ``VecEnv`` (:class:`ConcatVecEnv`; an :class:`RslRlVecEnv` when one simulator has them all).
+    ``env_kwargs`` go to both parts and must not name a ``backend``."""
+    n, k = int(num_envs), int(mujoco_envs)
+    parallel = bool(env_kwargs.pop("parallel", True))
+    if "backend" in env_kwargs:
+        raise ValueError("make_mixed: the backend of each robot is set by mujoco_envs; do not pass backend")
+    if not 0 <= k <= n:
+        raise ValueError(f"mujoco_envs must be in [0, num_envs = {n}], got {mujoco_envs!r}")
+    parts = []
+    for count, backend, s in ((n - k, "ours", seed), (k, "mujoco", seed + n - k)):
+        if count:
+            parts.append(
+                RslRlVecEnv(
+                    count,
+                    seed=s,
+                    max_episode_length=max_episode_length,
+                    backend=backend,
+                    parallel=parallel and count > 1,
+                    **env_kwargs,
+                )
+            )
+    return parts[0] if len(parts) == 1 else ConcatVecEnv(parts)
+
+
+__all__ = ["PRIVILEGED", "PRIVILEGED_SIZE", "ConcatVecEnv", "RslRlVecEnv", "make_mixed"]

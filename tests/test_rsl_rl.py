@@ -14,7 +14,7 @@ pytest.importorskip("rsl_rl")
 
 from agents.train_rsl import RslRlPolicy, load_config, train
 from rh1_env.command_env import Rh1WalkV1VectorEnv
-from rh1_env.rsl_rl_env import PRIVILEGED_SIZE, RslRlVecEnv
+from rh1_env.rsl_rl_env import PRIVILEGED_SIZE, ConcatVecEnv, RslRlVecEnv, make_mixed
 
 TINY = {
     "seed": 3,
@@ -106,10 +106,75 @@ def test_minutes_overrides_max_minutes(tmp_path) -> None:
         rh1(["train", "--trainer", "sb3", "--minutes", "1"])
 
 
+def test_a_mixed_batch_gives_each_robot_the_numbers_of_its_own_simulators_batch() -> None:
+    """make_mixed(5, 2): robots 0-2 on ours, 3-4 on MuJoCo, one VecEnv. Against two plain batches of 5 (one per
+    simulator, same seed, same actions): each robot of the mixed batch has, bit for bit, the observations,
+    rewards, dones, time-outs and final observations of the same robot in its simulator's batch."""
+    pytest.importorskip("mujoco")
+    n, k, T = 5, 2, 12
+    mixed = make_mixed(n, k, seed=21, max_episode_length=T - 2)
+    assert isinstance(mixed, ConcatVecEnv) and mixed.num_envs == n
+    assert [e.core.sim.__class__.__name__ for e in mixed.envs] == ["BatchSimulator", "MujocoBatchSimulator"]
+    plain = [RslRlVecEnv(n, seed=21, max_episode_length=T - 2, backend=b) for b in ("ours", "mujoco")]
+    rows = [slice(0, n - k), slice(n - k, n)]
+
+    def cat(parts) -> torch.Tensor:
+        return torch.cat([p[r] for p, r in zip(parts, rows, strict=True)])
+
+    def same(got, want_parts) -> None:
+        for key in ("policy", "critic"):
+            want = torch.cat([w[key][r] for w, r in zip(want_parts, rows, strict=True)])
+            assert torch.equal(got[key], want), key
+
+    same(mixed.get_observations(), [p.get_observations() for p in plain])
+    mixed.episode_length_buf = torch.tensor([0, 1, 2, 3, 4])  # the runner's init_at_random_ep_len
+    assert mixed.envs[1].episode_length_buf.tolist() == [3, 4]
+    for p in plain:
+        p.episode_length_buf = torch.tensor([0, 1, 2, 3, 4])
+    rng = np.random.default_rng(4)
+    ended = 0
+    for _ in range(T):
+        a = torch.as_tensor(rng.uniform(-0.3, 0.3, (n, 21)), dtype=torch.float32)
+        obs, rew, done, extras = mixed.step(a)
+        outs = [p.step(a) for p in plain]
+        same(obs, [o[0] for o in outs])
+        for got, i in ((rew, 1), (done, 2)):
+            assert torch.equal(got, cat([o[i] for o in outs]))
+        assert torch.equal(extras["time_outs"], cat([o[3]["time_outs"] for o in outs]))
+        if done.any():
+            ended += int(done.sum())
+            fin = [o[3].get("final_obs", o[0]) for o in outs]
+            for key in ("policy", "critic"):
+                want = torch.cat([f[key][r] for f, r in zip(fin, rows, strict=True)])
+                assert torch.equal(extras["final_obs"][key][done], want[done])
+        assert extras["log"]["/reward/velocity"].shape == (n,)
+    assert ended >= n  # every robot reached its time limit at least once
+    assert torch.equal(mixed.episode_length_buf, cat([p.episode_length_buf for p in plain]))
+    with pytest.raises(ValueError, match="mujoco_envs must be in"):
+        make_mixed(4, 5)
+    with pytest.raises(ValueError, match="do not pass backend"):
+        make_mixed(4, 1, backend="ours")
+    with pytest.raises(ValueError, match=r"envs\[1\]\.max_episode_length"):
+        ConcatVecEnv([RslRlVecEnv(1, max_episode_length=5), RslRlVecEnv(1, max_episode_length=6)])
+    assert isinstance(make_mixed(2, 0), RslRlVecEnv)  # one simulator: no wrapper
+
+
+def test_rh1_train_runs_a_mixed_batch(tmp_path) -> None:
+    """``mujoco_envs`` in a run's YAML: rsl_rl's runner trains on the mixed batch (random first episode
+    lengths, checkpoints, curve)."""
+    pytest.importorskip("mujoco")
+    run = train({**TINY, "mujoco_envs": 2}, name="mixed", out=tmp_path, progress=False)
+    assert [int(r["iteration"]) for r in csv.DictReader(open(run / "curve.csv"))] == [0, 1]
+    assert yaml.safe_load(open(run / "config.yaml"))["mujoco_envs"] == 2
+    assert (run / "final_model.pt").exists()
+
+
 @pytest.mark.parametrize(
     ("change", "match"),
     [
         ({"n_envz": 4}, "unknown field"),
+        ({"mujoco_envs": 5}, "mujoco_envs must be an integer in"),
+        ({"mujoco_envs": 1, "env": {**TINY["env"], "backend": "mujoco"}}, "exclude each other"),
         ({"n_envs": 0}, "n_envs must be a positive integer"),
         ({"max_minutes": -1}, "max_minutes"),
         ({"env": {"action_mode": "dance"}}, "env: action_mode"),

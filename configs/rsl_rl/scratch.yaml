@@ -11,6 +11,7 @@ max_minutes: 120               # the budget: 2 hours of training (resumable: cur
 max_episode_length: 1000       # 20 s
 torch_threads: 2
 init_at_random_ep_len: true    # spread the first time-outs (rsl_rl's runner option)
+mujoco_envs: 0                 # the last this many of n_envs simulated by MuJoCo: a mixed batch (docs/sim2sim.md)
 env:                           # Rh1Walk-v1 keyword arguments (configs/env.yaml fields)
   action_mode: pose
   residual_scale: 0.5          # rad at a = ±1 about the standing pose
