@@ -1,0 +1,52 @@
+# Stage 2 of a from-scratch run on a mixed batch (issue 15): configs/rsl_rl/scratch_smooth.yaml's rewards,
+# update settings and 71 minutes after configs/rsl_rl/scratch.yaml's 49-minute checkpoint (rsl_scratch.pt),
+# within the 2-hour budget of issue 13, but 16 of the 64 robots are simulated by MuJoCo (mujoco_envs: 16):
+# one policy, trained on both simulators at once. The same stage on ours alone (rsl_scratch_smooth.pt) falls
+# in 200 of 200 episodes on MuJoCo; on MuJoCo alone (scratch_mujoco.yaml) it got 2.9M samples in 71 minutes
+# and fell in 30 % (docs/sim2sim.md).
+#   mkdir -p runs/rsl_scratch_mixed && cp docs/curves/rsl_scratch.csv runs/rsl_scratch_mixed/curve.csv
+#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_mixed.yaml --resume agents/pretrained/rsl_scratch.pt
+seed: 0
+n_envs: 64
+max_iterations: 50000
+max_minutes: 71
+max_episode_length: 1000
+torch_threads: 2
+init_at_random_ep_len: true    # only used on a fresh start (not on --resume)
+mujoco_envs: 16                # the last 16 robots on MuJoCo, 48 on ours
+env:
+  action_mode: pose
+  residual_scale: 0.5
+  feedforward: false
+  reference_init: [0.0, 6.0]
+  reward_weights: {velocity_mean: 2.0, yaw_rate_mean: 1.0, action_rate: 0.5, joint_limits: 2.0, foot_slip: 0.3,
+                   torque: 0.5}
+  reward_scales: {velocity_mean: 0.1, yaw_rate_mean: 0.2}
+runner:
+  num_steps_per_env: 32
+  save_interval: 100
+  obs_groups: {actor: [policy], critic: [critic]}
+  algorithm:
+    class_name: PPO
+    num_learning_epochs: 5
+    num_mini_batches: 4
+    clip_param: 0.2
+    gamma: 0.99
+    lam: 0.95
+    value_loss_coef: 1.0
+    entropy_coef: 0.005
+    learning_rate: 1.0e-3
+    max_grad_norm: 1.0
+    schedule: adaptive
+    desired_kl: 0.01
+  actor:
+    class_name: MLPModel
+    hidden_dims: [256, 128]
+    activation: elu
+    obs_normalization: true
+    distribution_cfg: {class_name: GaussianDistribution, init_std: 0.3}
+  critic:
+    class_name: MLPModel
+    hidden_dims: [256, 128]
+    activation: elu
+    obs_normalization: true
