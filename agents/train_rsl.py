@@ -135,7 +135,7 @@ def make_env(cfg: dict, n_envs: int | None = None, seed: int | None = None):
     if cfg.get("mujoco_envs", 0):
         return make_mixed(
             n,
-            min(int(cfg["mujoco_envs"]), n),
+            int(cfg["mujoco_envs"]),
             seed=int(cfg["seed"] if seed is None else seed),
             max_episode_length=int(cfg["max_episode_length"]),
             **_env_kwargs(cfg["env"]),

@@ -1145,7 +1145,14 @@ class _Compile:
                 w.wait()
 
 
-_PENDING: dict[str, _Compile] = {}
+_PENDING: dict[int, _Compile] = {}  # by id() of the program's module (kept in _LOADED for the process)
+
+
+def _join(mod) -> None:
+    """Wait for the workers compiling ``mod``'s kernels, if any are still pending."""
+    c = _PENDING.pop(id(mod), None)
+    if c is not None:
+        c.wait(mod)
 
 
 @atexit.register
@@ -1184,10 +1191,10 @@ def load_program(prog: LaneProgram, wait: bool = True):
         sys.modules[name] = mod
         spec.loader.exec_module(mod)
         if not _is_cached(mod.run_block):
-            _PENDING[key] = _Compile(prog, path, name)
+            _PENDING[id(mod)] = _Compile(prog, path, name)
         _LOADED[key] = mod
-    if wait and key in _PENDING:
-        _PENDING.pop(key).wait(mod)
+    if wait:
+        _join(mod)
     return mod
 
 
@@ -1218,8 +1225,7 @@ def program_for(model: Model, groups: np.ndarray, group_sphere: np.ndarray, cp_l
         prog = LaneProgram(model, groups, group_sphere, cp_local, cp_foot, single)
         hit = _PROGRAMS[key] = (load_program(prog, wait), prog.n_slots)
     elif wait:
-        for k in [k for k in _PENDING if _LOADED[k] is hit[0]]:
-            _PENDING.pop(k).wait(hit[0])
+        _join(hit[0])
     return hit
 
 
