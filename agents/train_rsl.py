@@ -9,7 +9,13 @@ critic. The YAML has three parts (``configs/rsl_rl/*.yaml`` document every field
 
 - run fields: ``seed``, ``n_envs``, ``max_iterations``, ``max_episode_length``, ``torch_threads``,
   ``init_at_random_ep_len``, ``mujoco_envs`` (the last this many of the ``n_envs`` robots simulated by MuJoCo,
-  the others by ours: one policy trained on a mixed batch, :func:`rh1_env.rsl_rl_env.make_mixed`; default 0);
+  the others by ours: one policy trained on a mixed batch, :func:`rh1_env.rsl_rl_env.make_mixed`; default 0),
+  ``teacher`` (optional, residual actions only: the actor is first trained by DAgger with rsl_rl's
+  ``DistillationRunner``, the scripted controller as the teacher, :mod:`agents.teacher`, for ``minutes`` or
+  ``iterations`` of the run's budget; then PPO goes on from it, its actor held for ``critic_warmup``
+  iterations while the critic learns; ``learning_rate``, ``num_learning_epochs``, ``gradient_length``,
+  ``max_grad_norm`` are the Distillation algorithm's, ``gains`` ``ScriptedGains`` fields; the students'
+  checkpoints go to ``teacher/``);
 - ``env``: Rh1Walk-v1 keyword arguments (``configs/env.yaml`` fields: ``action_mode``,
   ``reference_init``, reward weights, pushes …);
 - ``runner``: rsl_rl's own ``OnPolicyRunner`` train config, passed as it is (``num_steps_per_env``,
@@ -46,6 +52,17 @@ RUN_KEYS = {
     "torch_threads",
     "init_at_random_ep_len",
     "mujoco_envs",
+    "teacher",
+}
+TEACHER_KEYS = {
+    "minutes",
+    "iterations",
+    "critic_warmup",
+    "learning_rate",
+    "num_learning_epochs",
+    "gradient_length",
+    "max_grad_norm",
+    "gains",
 }
 RUNNER_KEYS = {"num_steps_per_env", "save_interval", "obs_groups", "algorithm", "actor", "critic"}
 CURVE_FIELDS = ("iteration", "wall_s", "env_steps", "mean_return", "mean_length", "fell", "episodes")
@@ -79,6 +96,7 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         "init_at_random_ep_len": True,
         "max_minutes": None,
         "mujoco_envs": 0,
+        "teacher": None,
         **cfg,
     }
     if out["max_minutes"] is not None:
@@ -120,7 +138,85 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         EnvConfig.from_yaml_and_kwargs(**_env_kwargs(out["env"]))
     except ValueError as e:
         raise ValueError(f"{where}: env: {e}") from e
+    out["teacher"] = _check_teacher(out["teacher"], where, out)
     return out
+
+
+def _check_teacher(t: Any, where: str, cfg: dict) -> dict | None:
+    """The ``teacher`` section (DAgger from the scripted controller before PPO, :mod:`agents.teacher`), checked,
+    defaults filled in; None when absent."""
+    if t is None:
+        return None
+    if not isinstance(t, dict):
+        raise ValueError(f"{where}: teacher must be a mapping or null")
+    unknown = set(t) - TEACHER_KEYS
+    if unknown:
+        raise ValueError(f"{where}: unknown teacher field(s) {sorted(unknown)}; known: {sorted(TEACHER_KEYS)}")
+    if "minutes" not in t and "iterations" not in t:
+        raise ValueError(f"{where}: teacher.minutes or teacher.iterations is needed (the DAgger phase's length)")
+    t = {
+        "minutes": None,
+        "iterations": None,
+        "critic_warmup": 0,
+        "learning_rate": 1.0e-3,
+        "num_learning_epochs": 5,
+        "gradient_length": 4,
+        "max_grad_norm": 1.0,
+        "gains": None,
+        **t,
+    }
+    if t["minutes"] is not None:
+        _check_minutes(t["minutes"], f"{where}: teacher.minutes")
+        if cfg["max_minutes"] is not None and not t["minutes"] < cfg["max_minutes"]:
+            raise ValueError(
+                f"{where}: teacher.minutes ({t['minutes']}) must be below max_minutes ({cfg['max_minutes']})"
+            )
+    n = t["iterations"]
+    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or not 1 <= n < cfg["max_iterations"]):
+        raise ValueError(
+            f"{where}: teacher.iterations must be an integer in [1, max_iterations = {cfg['max_iterations']}), "
+            f"got {n!r}"
+        )
+    for key, low in (("critic_warmup", 0), ("num_learning_epochs", 1), ("gradient_length", 1)):
+        v = t[key]
+        if isinstance(v, bool) or not isinstance(v, int) or v < low:
+            raise ValueError(f"{where}: teacher.{key} must be an integer ≥ {low}, got {v!r}")
+    for key in ("learning_rate", "max_grad_norm"):
+        v = t[key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
+            raise ValueError(f"{where}: teacher.{key} must be a positive number, got {v!r}")
+    if t["gains"] is not None and not isinstance(t["gains"], dict):
+        raise ValueError(f"{where}: teacher.gains must be a mapping of ScriptedGains fields or null")
+    if cfg["env"].get("action_mode", "residual") != "residual":
+        raise ValueError(
+            f"{where}: teacher needs env.action_mode residual (the scripted controller's actions are "
+            f"offsets on the reference), got {cfg['env']['action_mode']!r}"
+        )
+    return t
+
+
+def _teacher_cfg(cfg: dict) -> dict:
+    """rsl_rl's ``DistillationRunner`` config for the ``teacher`` phase: the PPO actor's network as the student,
+    :class:`agents.teacher.ScriptedTeacher` as the teacher, the same rollout length."""
+    t, r = cfg["teacher"], cfg["runner"]
+    return {
+        "num_steps_per_env": r["num_steps_per_env"],
+        "save_interval": r["save_interval"],
+        "obs_groups": {"student": list(r["obs_groups"]["actor"]), "teacher": ["policy"]},
+        "algorithm": {
+            "class_name": "Distillation",
+            "num_learning_epochs": t["num_learning_epochs"],
+            "gradient_length": t["gradient_length"],
+            "learning_rate": float(t["learning_rate"]),
+            "max_grad_norm": float(t["max_grad_norm"]),
+            "loss_type": "mse",
+        },
+        "student": copy.deepcopy(r["actor"]),
+        "teacher": {"class_name": "agents.teacher:ScriptedTeacher", "gains": t["gains"]},
+        "logger": "tensorboard",
+        "check_for_nan": True,
+        "run_name": None,
+    }
 
 
 def _env_kwargs(env: dict) -> dict:
@@ -147,6 +243,15 @@ def make_env(cfg: dict, n_envs: int | None = None, seed: int | None = None):
         parallel=n > 1,
         **_env_kwargs(cfg["env"]),
     )
+
+
+def _freeze_actor(alg, freeze: bool, schedule: str) -> None:
+    """Hold PPO's actor (a student from the teacher phase) while its fresh critic learns the values
+    (``teacher.critic_warmup`` iterations): no gradient reaches the actor, and the learning rate stays fixed
+    (with the actor held, the adaptive schedule would see KL 0 and raise it every update)."""
+    for p in alg._raw_actor.parameters():
+        p.requires_grad_(not freeze)
+    alg.schedule = "fixed" if freeze else schedule
 
 
 def _train_cfg(cfg: dict) -> dict:
@@ -273,30 +378,67 @@ def train(
 
     env.step = step  # type: ignore[method-assign]
     t0 = time.perf_counter()
-    first = [None]
+    count = {"all": 0, "ppo": 0}
+    limit = cfg["max_minutes"]
+    teacher = cfg["teacher"] if resume is None else None  # a resumed run has had its teacher phase
 
-    def on_iteration(r, it, loss, stats) -> None:
-        if first[0] is None:
-            first[0] = it
-        done_it = it - first[0] + 1
-        row = curve.row(it, time.perf_counter() - t0, done_it * per_iter)
+    def on_iteration(r, it, loss, stats, phase: str = "ppo", phase_limit: float | None = None) -> None:
+        count["all"] += 1
+        count[phase] = count.get(phase, 0) + 1
+        row = curve.row(it, time.perf_counter() - t0, count["all"] * per_iter)
         bar.update(1)
         if row["mean_return"] != "":
             bar.set_postfix(ret=row["mean_return"], len=row["mean_length"], fell=row["fell"], refresh=False)
+        if phase == "ppo" and frozen and count["ppo"] >= int(teacher["critic_warmup"]):
+            _freeze_actor(r.alg, False, schedule)
+            frozen.clear()
         if limit is not None and row["wall_s"] - wall0 >= 60.0 * limit:
             raise _TimeUp
+        if phase_limit is not None and row["wall_s"] - wall0 >= 60.0 * phase_limit:
+            raise _TimeUp
 
-    limit = cfg["max_minutes"]
+    frozen: list[bool] = []
+    schedule = cfg["runner"]["algorithm"].get("schedule", "adaptive")
+    if teacher is not None:
+        # DAgger from the scripted controller (agents.teacher), then PPO from the student's weights
+        from rsl_rl.runners import DistillationRunner
+
+        with contextlib.redirect_stdout(console):
+            teach = DistillationRunner(env, _teacher_cfg(cfg), log_dir=str(run / "teacher"), device="cpu")
+        teach.alg._raw_teacher.attach(env)
+        teach.alg.teacher_loaded = True  # the scripted teacher has no parameters to load
+        minutes_t = None if teacher["minutes"] is None else float(teacher["minutes"])
+        teach.iteration_callbacks.append(
+            lambda r, it, loss, stats: on_iteration(r, it, loss, stats, "teacher", minutes_t)
+        )
+        with contextlib.redirect_stdout(console):
+            try:
+                teach.learn(
+                    int(teacher["iterations"] or n_iter), init_at_random_ep_len=bool(cfg["init_at_random_ep_len"])
+                )
+            except _TimeUp:  # teacher.minutes spent: PPO goes on from the student
+                pass
+        teach.save(str(run / "teacher" / "final_model.pt"))  # playable: its config.yaml is beside it
+        with open(run / "teacher" / "config.yaml", "w") as fh:
+            yaml.safe_dump(cfg, fh, sort_keys=False)
+        runner.alg._raw_actor.load_state_dict(teach.alg._raw_student.state_dict())
+        runner.current_learning_iteration = teach.current_learning_iteration  # one iteration count for the run
+        if int(teacher["critic_warmup"]) > 0:
+            _freeze_actor(runner.alg, True, schedule)
+            frozen.append(True)
     runner.iteration_callbacks.append(on_iteration)
     # rsl_rl's per-iteration console block goes to rsl_rl.log (line-buffered); the bar stays clean
     with contextlib.redirect_stdout(console):
         try:
-            runner.learn(n_iter, init_at_random_ep_len=bool(cfg["init_at_random_ep_len"]) and resume is None)
+            runner.learn(
+                max(0, n_iter - count["all"]),
+                init_at_random_ep_len=bool(cfg["init_at_random_ep_len"]) and resume is None and teacher is None,
+            )
         except _TimeUp:  # max_minutes spent: keep what was learnt
             pass
     bar.close()
     wall = time.perf_counter() - t0
-    done = (runner.current_learning_iteration - (first[0] or 0) + 1) * per_iter
+    done = count["all"] * per_iter
     runner.save(str(run / "final_model.pt"))
     runner.save(str(run / f"model_{runner.current_learning_iteration}.pt"))
     with open(run / "train_time.txt", "w") as fh:
@@ -373,7 +515,8 @@ class RslRlPolicy:
         dummy = TensorDict({g: torch.zeros(1, sizes[g]) for g in sizes}, batch_size=[1])
         self.actor = actor_cls(dummy, groups, "actor", 21, **actor_cfg)
         state = torch.load(self.path, map_location="cpu", weights_only=False)
-        self.actor.load_state_dict(state["actor_state_dict"])
+        # a PPO checkpoint, or one of a teacher phase's (its student has the actor's network)
+        self.actor.load_state_dict(state["actor_state_dict" if "actor_state_dict" in state else "student_state_dict"])
         self.actor.eval()
         self._td = TensorDict
         self._torch = torch

@@ -4,9 +4,10 @@
         --max-falls 0 --max-velocity-error 0.03 [--out docs/curves/time_to_goal.csv] [--plot PNG]
 
 For each run and each mark m = every, 2·every, … minutes of its training (``curve.csv``'s wall clock, which
-adds up resumed stages), the last checkpoint saved at or before m (``model_<iteration>.pt``; the final model
-for the last mark) plays ``--episodes`` commanded episodes of Rh1Walk-v1 with seeds ``--seed`` … (the
-``commands`` condition of ``rh1 eval``, :func:`agents.eval_v1.evaluate`). The table gives falls and the
+adds up resumed stages), the last checkpoint saved at or before m (``model_<iteration>.pt``, or the student of
+a teacher phase in ``teacher/``, ``agents/teacher.py``; the final model for the last mark) plays
+``--episodes`` commanded episodes of Rh1Walk-v1 with seeds ``--seed`` … (the ``commands`` condition of
+``rh1 eval``, :func:`agents.eval_v1.evaluate`). The table gives falls and the
 velocity error per mark and, per run, the first mark at which the checkpoint meets the goal (at most
 ``--max-falls`` falls and a velocity error of at most ``--max-velocity-error``): the wall-clock time to the
 goal that issue 13's item 3 asks to choose the update settings by. Use tuning seeds here (500–699 by the
@@ -38,7 +39,9 @@ def checkpoints_at_marks(run: Path, every: float) -> list[tuple[float, int, int,
     wall = {int(r["iteration"]): float(r["wall_s"]) for r in rows}
     steps = {int(r["iteration"]): int(float(r["env_steps"])) for r in rows}
     saved = sorted(
-        (int(m.group(1)), p) for p in run.glob("model_*.pt") if (m := re.fullmatch(r"model_(\d+)\.pt", p.name))
+        (int(m.group(1)), p)
+        for p in (*run.glob("model_*.pt"), *run.glob("teacher/model_*.pt"))  # teacher/: a DAgger phase's students
+        if (m := re.fullmatch(r"model_(\d+)\.pt", p.name))
     )
     saved = [(it, p) for it, p in saved if it in wall]
     if not saved:

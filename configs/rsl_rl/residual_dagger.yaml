@@ -1,0 +1,57 @@
+# Issue 13, item 2: the residual task of configs/rsl_rl/residual_b4096_e3m2.yaml (the update settings chosen by
+# wall-clock time to the goal), kick-started from the scripted controller. Its first 6 of the 30 budget minutes
+# train the actor by DAgger with rsl_rl's own DistillationRunner: the actor acts, and at each state it visits
+# it is taught the action of the scripted COG-ZMP stabiliser (agents/teacher.py, default_gains_v1). PPO then
+# starts from that actor, its critic trained alone for its first 50 iterations (the actor held). When it plays,
+# the network alone acts: no scripted stabiliser runs beside it. The residual runs before this one started
+# from a random actor, and none stopped falling on the flat floor within 30 minutes (docs/baselines.md).
+#   rh1 train --trainer rsl_rl --config configs/rsl_rl/residual_dagger.yaml
+seed: 0
+n_envs: 128                    # 128 robots × 32 steps = 4096 samples per update
+max_iterations: 20000
+max_minutes: 30                # the budget, the teacher phase included
+max_episode_length: 1000
+torch_threads: 2
+init_at_random_ep_len: true
+teacher:
+  minutes: 6                   # DAgger (rsl_rl Distillation) for the first 6 minutes
+  critic_warmup: 50            # then 50 PPO iterations with the actor held while the critic learns
+  learning_rate: 1.0e-3
+  num_learning_epochs: 5
+  gradient_length: 2           # one gradient step per 2 rollout steps (2 × 128 samples)
+  max_grad_norm: 1.0
+env:
+  action_mode: residual
+  residual_scale: 0.1            # rad at a = ±1: the scripted stabiliser's corrections are 0.01-0.05 rad
+  feedforward: true
+  reference_init: [0.0, 6.0]
+  push_impulse: [6.0, 18.0]     # residual_b4096_e3m2: [6, 14]; the goal is set at 18 N·s
+  push_interval: [2.0, 6.0]
+runner:
+  num_steps_per_env: 32
+  save_interval: 100
+  obs_groups: {actor: [policy], critic: [critic]}
+  algorithm:
+    class_name: PPO
+    num_learning_epochs: 3
+    num_mini_batches: 2
+    clip_param: 0.2
+    gamma: 0.99
+    lam: 0.95
+    value_loss_coef: 1.0
+    entropy_coef: 0.0
+    learning_rate: 5.0e-4
+    max_grad_norm: 1.0
+    schedule: adaptive
+    desired_kl: 0.01
+  actor:
+    class_name: MLPModel
+    hidden_dims: [256, 128]
+    activation: elu
+    obs_normalization: true
+    distribution_cfg: {class_name: GaussianDistribution, init_std: 0.1}   # residual_b4096_e3m2: 0.2
+  critic:
+    class_name: MLPModel
+    hidden_dims: [256, 128]
+    activation: elu
+    obs_normalization: true
