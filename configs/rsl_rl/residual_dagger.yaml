@@ -1,8 +1,8 @@
 # Issue 13, item 2: the residual task of configs/rsl_rl/residual_b4096_e3m2.yaml (the update settings chosen by
 # wall-clock time to the goal), kick-started from the scripted controller. Its first 6 of the 30 budget minutes
 # train the actor by DAgger with rsl_rl's own DistillationRunner: the actor acts, and at each state it visits
-# it is taught the action of the scripted COG-ZMP stabiliser (agents/teacher.py, default_gains_v1). PPO then
-# starts from that actor, its critic trained alone for its first 50 iterations (the actor held). When it plays,
+# it is taught the action of the scripted COG-ZMP stabiliser (agents/teacher.py) with push-tuned gains. PPO then
+# starts from that actor, its critic trained alone for its first 100 iterations (the actor held). When it plays,
 # the network alone acts: no scripted stabiliser runs beside it. The residual runs before this one started
 # from a random actor, and none stopped falling on the flat floor within 30 minutes (docs/baselines.md).
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/residual_dagger.yaml
@@ -15,11 +15,15 @@ torch_threads: 2
 init_at_random_ep_len: true
 teacher:
   minutes: 6                   # DAgger (rsl_rl Distillation) for the first 6 minutes
-  critic_warmup: 50            # then 50 PPO iterations with the actor held while the critic learns
+  critic_warmup: 100           # then 100 PPO iterations (about 40 s) with the actor held while the critic learns
   learning_rate: 1.0e-3
   num_learning_epochs: 5
   gradient_length: 2           # one gradient step per 2 rollout steps (2 × 128 samples)
   max_grad_norm: 1.0
+  # the best scripted gains under 8-12 N·s pushes on tuning seeds 500-699 (3 falls of 200, as three other
+  # settings, with the lowest velocity error; default_gains_v1, k_com 0.4, k_zmp 0.5, leak 4: 4 of 100 on
+  # 500-599); on the flat floor 0 of 200, 0.026 m/s (docs/baselines.md)
+  gains: {k_com: 0.3, k_zmp: 0.6, leak: 3.0}
 env:
   action_mode: residual
   residual_scale: 0.1            # rad at a = ±1: the scripted stabiliser's corrections are 0.01-0.05 rad
