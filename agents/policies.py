@@ -4,37 +4,50 @@ action, the scripted ZMP stabiliser (with other gains too), SB3 checkpoints (``.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 
-def scripted_gains(spec: str):
-    """``"k_com=0.4,k_zmp=0.4,leak=8"`` → ScriptedPolicy's default :class:`ScriptedGains` with those fields
-    changed; a bad field or value raises ``ValueError`` naming it."""
+def scripted_gains(spec: str | Mapping[str, Any], base=None, where: str = "scripted gains"):
+    """``"k_com=0.4,k_zmp=0.4,leak=8"``, or the same as a mapping (a YAML's ``gains:``) → ``base`` (default:
+    ScriptedPolicy's default :class:`ScriptedGains`) with those fields changed; a bad field or value raises
+    ``ValueError`` naming it, after ``where``."""
     from dataclasses import fields, replace
 
     from agents.scripted import ScriptedPolicy
 
-    base = ScriptedPolicy.default_gains()
+    base = ScriptedPolicy.default_gains() if base is None else base
     known = {f.name: f.type for f in fields(base)}
+    if isinstance(spec, str):
+        items = []
+        for item in filter(None, (x.strip() for x in spec.split(","))):
+            key, eq, val = item.partition("=")
+            key = key.strip()
+            if not eq or key not in known:
+                raise ValueError(f"{where}: {item!r} is not FIELD=VALUE with FIELD one of {sorted(known)}")
+            items.append((key, val))
+    else:
+        unknown = set(spec) - set(known)
+        if unknown:
+            raise ValueError(f"{where}: unknown field(s) {sorted(unknown)}; known: {sorted(known)}")
+        items = list(spec.items())
     changes = {}
-    for item in filter(None, (x.strip() for x in spec.split(","))):
-        key, eq, val = item.partition("=")
-        key = key.strip()
-        if not eq or key not in known:
-            raise ValueError(f"scripted gains: {item!r} is not FIELD=VALUE with FIELD one of {sorted(known)}")
+    for key, val in items:
         if known[key] in (bool, "bool"):
-            if val.strip().lower() not in ("true", "false"):
-                raise ValueError(f"scripted gains: {key} must be true or false, got {val!r}")
-            changes[key] = val.strip().lower() == "true"
+            text = str(val).strip().lower()
+            if text not in ("true", "false"):
+                raise ValueError(f"{where}: {key} must be true or false, got {val!r}")
+            changes[key] = text == "true"
             continue
         try:
             changes[key] = float(val)
-        except ValueError:
-            raise ValueError(f"scripted gains: {key} must be a number, got {val!r}") from None
+        except (TypeError, ValueError):
+            raise ValueError(f"{where}: {key} must be a number, got {val!r}") from None
         if not np.isfinite(changes[key]) or changes[key] < 0:
-            raise ValueError(f"scripted gains: {key} must be finite and ≥ 0, got {val!r}")
+            raise ValueError(f"{where}: {key} must be finite and ≥ 0, got {val!r}")
     return replace(base, **changes)
 
 

@@ -47,22 +47,16 @@ class ScriptedTeacher(torch.nn.Module):
         if unused:
             raise ValueError(f"ScriptedTeacher: unknown argument(s) {sorted(unused)}; known: gains")
         self.output_dim = int(output_dim)
-        self.num_envs = int(obs["policy"].shape[0])
         self.gains = dict(gains or {})
         self.policy = None
 
     def attach(self, env: Any) -> None:
         """Teach the robots of ``env`` (an ``RslRlVecEnv`` or a ``ConcatVecEnv`` of them: one config)."""
-        from agents.scripted import ScriptedGains, ScriptedPolicy
+        from agents.policies import scripted_gains
+        from agents.scripted import ScriptedPolicy
 
         part = env if hasattr(env, "core") else env.envs[0]
-        fields = set(ScriptedGains.__dataclass_fields__)
-        unknown = set(self.gains) - fields
-        if unknown:
-            raise ValueError(f"teacher.gains: unknown field(s) {sorted(unknown)}; known: {sorted(fields)}")
-        gains = ScriptedPolicy.default_gains_v1()
-        for k, v in self.gains.items():
-            setattr(gains, k, float(v))
+        gains = scripted_gains(self.gains, ScriptedPolicy.default_gains_v1(), "teacher.gains")
         self.policy = ScriptedPolicy(part, gains)
         if self.policy.model.njoints != self.output_dim:
             raise ValueError(

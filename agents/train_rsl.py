@@ -187,6 +187,11 @@ def _check_teacher(t: Any, where: str, cfg: dict) -> dict | None:
             raise ValueError(f"{where}: teacher.{key} must be a positive number, got {v!r}")
     if t["gains"] is not None and not isinstance(t["gains"], dict):
         raise ValueError(f"{where}: teacher.gains must be a mapping of ScriptedGains fields or null")
+    if t["gains"] is not None:  # named here, before an env is built (agents.teacher uses the same parser)
+        from agents.policies import scripted_gains
+        from agents.scripted import ScriptedPolicy
+
+        scripted_gains(t["gains"], ScriptedPolicy.default_gains_v1(), f"{where}: teacher.gains")
     if cfg["env"].get("action_mode", "residual") != "residual":
         raise ValueError(
             f"{where}: teacher needs env.action_mode residual (the scripted controller's actions are "
