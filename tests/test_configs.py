@@ -1,0 +1,62 @@
+"""Every run config the project ships passes its trainer's checks.
+
+The configs in ``configs/ppo``, ``configs/rsl_rl`` and ``configs/rllib``, and the run configs beside the shipped
+policies in ``agents/pretrained`` (what ``rh1 eval`` and ``rh1 view`` rebuild a policy's env from), are read by
+the trainers' own ``load_config``, which refuses an unknown field, a wrong type or a bad value, naming it, and
+builds each ``env:`` section's ``EnvConfig``. Without this test a misspelled field in a shipped YAML would
+surface only when a user runs it.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from agents import train_ppo, train_rllib, train_rsl
+
+REPO = Path(__file__).resolve().parents[1]
+LOADERS = {"ppo": train_ppo.load_config, "rsl_rl": train_rsl.load_config, "rllib": train_rllib.load_config}
+RUN_CONFIGS = [(kind, p) for kind in LOADERS for p in sorted((REPO / "configs" / kind).glob("*.yaml"))]
+PRETRAINED = sorted((REPO / "agents" / "pretrained").glob("*.yaml"))
+
+
+def _kind(path: Path) -> str:
+    """Which trainer wrote a run config beside a shipped policy (SB3 runs keep a ``total_timesteps``)."""
+    cfg = yaml.safe_load(path.read_text())
+    if "total_timesteps" in cfg:
+        return "ppo"
+    if "runner" in cfg:
+        return "rsl_rl"
+    return "rllib"
+
+
+def test_there_are_configs_to_check():
+    assert len(RUN_CONFIGS) >= 20 and len(PRETRAINED) >= 10, (len(RUN_CONFIGS), len(PRETRAINED))
+    assert {kind for kind, _ in RUN_CONFIGS} == set(LOADERS)
+
+
+@pytest.mark.parametrize("kind,path", RUN_CONFIGS, ids=[f"{k}/{p.name}" for k, p in RUN_CONFIGS])
+def test_shipped_run_config_loads(kind, path):
+    cfg = LOADERS[kind](path)
+    assert isinstance(cfg, dict) and cfg
+
+
+@pytest.mark.parametrize("path", PRETRAINED, ids=[p.name for p in PRETRAINED])
+def test_pretrained_run_config_loads(path):
+    assert path.with_suffix(".pt").exists() or path.with_suffix(".zip").exists(), f"{path.name}: no policy beside it"
+    cfg = LOADERS[_kind(path)](path)
+    assert isinstance(cfg, dict) and cfg
+
+
+@pytest.mark.parametrize("kind", sorted(LOADERS))
+def test_a_misspelled_field_is_refused(kind, tmp_path):
+    # the check the tests above lean on: a shipped config with one field misspelled is refused, by name
+    src = next(p for k, p in RUN_CONFIGS if k == kind)
+    cfg = yaml.safe_load(src.read_text())
+    cfg["sede"] = cfg.pop("seed", 0)
+    bad = tmp_path / src.name
+    bad.write_text(yaml.safe_dump(cfg))
+    with pytest.raises(ValueError, match="sede"):
+        LOADERS[kind](bad)
