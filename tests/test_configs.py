@@ -15,21 +15,14 @@ import pytest
 import yaml
 
 from agents import train_ppo, train_rllib, train_rsl
+from agents.policies import policy_env_kwargs
 
 REPO = Path(__file__).resolve().parents[1]
 LOADERS = {"ppo": train_ppo.load_config, "rsl_rl": train_rsl.load_config, "rllib": train_rllib.load_config}
 RUN_CONFIGS = [(kind, p) for kind in LOADERS for p in sorted((REPO / "configs" / kind).glob("*.yaml"))]
 PRETRAINED = sorted((REPO / "agents" / "pretrained").glob("*.yaml"))
-
-
-def _kind(path: Path) -> str:
-    """Which trainer wrote a run config beside a shipped policy (SB3 runs keep a ``total_timesteps``)."""
-    cfg = yaml.safe_load(path.read_text())
-    if "total_timesteps" in cfg:
-        return "ppo"
-    if "runner" in cfg:
-        return "rsl_rl"
-    return "rllib"
+# a shipped policy's kind is its file's suffix, as rh1 eval reads it: an rsl_rl .pt or an SB3 .zip (v0)
+POLICY_LOADERS = {".pt": train_rsl.load_config, ".zip": train_ppo.load_config}
 
 
 def test_there_are_configs_to_check():
@@ -45,8 +38,13 @@ def test_shipped_run_config_loads(kind, path):
 
 @pytest.mark.parametrize("path", PRETRAINED, ids=[p.name for p in PRETRAINED])
 def test_pretrained_run_config_loads(path):
-    assert path.with_suffix(".pt").exists() or path.with_suffix(".zip").exists(), f"{path.name}: no policy beside it"
-    cfg = LOADERS[_kind(path)](path)
+    policies = [path.with_suffix(s) for s in POLICY_LOADERS if path.with_suffix(s).exists()]
+    assert policies, f"{path.name}: no policy beside it"
+    policy = policies[0]
+    if policy.suffix == ".pt":  # the config rh1 eval and rh1 view rebuild the policy's env from
+        assert train_rsl.run_config_path(policy) == path
+        assert isinstance(policy_env_kwargs(str(policy)), dict)
+    cfg = POLICY_LOADERS[policy.suffix](path)
     assert isinstance(cfg, dict) and cfg
 
 
