@@ -158,6 +158,7 @@ POLICY_ENV = (
     "capture_point_gain",
     "capture_point_deadband",
     "capture_point_max",
+    "step_action",
 )
 
 

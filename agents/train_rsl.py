@@ -14,8 +14,9 @@ critic. The YAML has three parts (``configs/rsl_rl/*.yaml`` document every field
   ``DistillationRunner``, the scripted controller as the teacher, :mod:`agents.teacher`, for ``minutes`` or
   ``iterations`` of the run's budget; then PPO goes on from it, its actor held for ``critic_warmup``
   iterations while the critic learns; ``learning_rate``, ``num_learning_epochs``, ``gradient_length``,
-  ``max_grad_norm`` are the Distillation algorithm's, ``gains`` ``ScriptedGains`` fields; the students'
-  checkpoints go to ``teacher/``);
+  ``max_grad_norm`` are the Distillation algorithm's, ``gains`` ``ScriptedGains`` fields, ``step_gain`` the
+  capture-point gain the teacher asks for through the env's step action (``env.step_action``; default 0: none);
+  the students' checkpoints go to ``teacher/``);
 - ``env``: Rh1Walk-v1 keyword arguments (``configs/env.yaml`` fields: ``action_mode``,
   ``reference_init``, reward weights, pushes …);
 - ``runner``: rsl_rl's own ``OnPolicyRunner`` train config, passed as it is (``num_steps_per_env``,
@@ -63,6 +64,7 @@ TEACHER_KEYS = {
     "gradient_length",
     "max_grad_norm",
     "gains",
+    "step_gain",
 }
 RUNNER_KEYS = {"num_steps_per_env", "save_interval", "obs_groups", "algorithm", "actor", "critic"}
 CURVE_FIELDS = ("iteration", "wall_s", "env_steps", "mean_return", "mean_length", "fell", "episodes")
@@ -163,6 +165,7 @@ def _check_teacher(t: Any, where: str, cfg: dict) -> dict | None:
         "gradient_length": 4,
         "max_grad_norm": 1.0,
         "gains": None,
+        "step_gain": 0.0,
         **t,
     }
     if t["minutes"] is not None:
@@ -192,6 +195,11 @@ def _check_teacher(t: Any, where: str, cfg: dict) -> dict | None:
         from agents.scripted import ScriptedPolicy
 
         scripted_gains(t["gains"], ScriptedPolicy.default_gains_v1(), f"{where}: teacher.gains")
+    g = t["step_gain"]
+    if isinstance(g, bool) or not isinstance(g, (int, float)) or not 0.0 <= g <= 2.0:
+        raise ValueError(f"{where}: teacher.step_gain must be a number in [0, 2], got {g!r}")
+    if g > 0 and not float(cfg["env"].get("step_action", 0.0)) > 0:
+        raise ValueError(f"{where}: teacher.step_gain needs env.step_action > 0 (the step action it teaches)")
     if cfg["env"].get("action_mode", "residual") != "residual":
         raise ValueError(
             f"{where}: teacher needs env.action_mode residual (the scripted controller's actions are "
@@ -217,7 +225,11 @@ def _teacher_cfg(cfg: dict) -> dict:
             "loss_type": "mse",
         },
         "student": copy.deepcopy(r["actor"]),
-        "teacher": {"class_name": "agents.teacher:ScriptedTeacher", "gains": t["gains"]},
+        "teacher": {
+            "class_name": "agents.teacher:ScriptedTeacher",
+            "gains": t["gains"],
+            "step_gain": float(t["step_gain"]),
+        },
         "logger": "tensorboard",
         "check_for_nan": True,
         "run_name": None,
@@ -518,7 +530,9 @@ class RslRlPolicy:
 
         sizes = {"policy": OBS_SIZE_V1, "critic": OBS_SIZE_V1 + PRIVILEGED_SIZE}
         dummy = TensorDict({g: torch.zeros(1, sizes[g]) for g in sizes}, batch_size=[1])
-        self.actor = actor_cls(dummy, groups, "actor", 21, **actor_cfg)
+        # one number per joint, and the next step's offset with the env's step action (rh1_env.command_core)
+        self.num_actions = 21 + (2 if float(cfg["env"].get("step_action", 0.0)) > 0.0 else 0)
+        self.actor = actor_cls(dummy, groups, "actor", self.num_actions, **actor_cfg)
         state = torch.load(self.path, map_location="cpu", weights_only=False)
         # a PPO checkpoint, or one of a teacher phase's (its student has the actor's network)
         self.actor.load_state_dict(state["actor_state_dict" if "actor_state_dict" in state else "student_state_dict"])
@@ -537,7 +551,7 @@ class RslRlPolicy:
         x = torch.as_tensor(np.atleast_2d(obs), dtype=torch.float32)
         with torch.inference_mode():
             a = self.actor(self._td({"policy": x}, batch_size=[x.shape[0]]))
-        return a.numpy().astype(np.float64).reshape((*np.shape(obs)[:-1], 21))
+        return a.numpy().astype(np.float64).reshape((*np.shape(obs)[:-1], self.num_actions))
 
 
 def run_from_args(args: argparse.Namespace) -> int:

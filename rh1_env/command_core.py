@@ -63,6 +63,8 @@ class CommandCore:
         self.sim = make_simulator(cfg.backend, N, config=cfg.sim_config, parallel=parallel)
         self.model = m = self.sim.model
         self.nj = m.njoints
+        # the action: one number per joint, then (step_action) the next step's offset (x, y), pelvis-heading frame
+        self.n_action = self.nj + (2 if cfg.step_action > 0.0 else 0)
         leg = leg_mask(m)
         if cfg.action_mode == "torque":
             self.sim.set_pd_gains(0.0, 0.0)
@@ -244,9 +246,14 @@ class CommandCore:
         self._commands_due()
         if cfg.push_impulse[1] > 0:
             self._push_due()
-        if cfg.capture_point_gain > 0.0:
-            self._capture_point_offsets()
-        a = np.clip(actions, -1.0, 1.0)
+        act = np.clip(actions, -1.0, 1.0)
+        a = act[:, : self.nj]
+        if cfg.capture_point_gain > 0.0 or cfg.step_action > 0.0:
+            offset = self._capture_point_offsets() if cfg.capture_point_gain > 0.0 else np.zeros((self.num_envs, 2))
+            if cfg.step_action > 0.0:
+                offset += self._step_action_offsets(act[:, self.nj :])
+            self.gen.set_step_offset(offset)
+            self._cp_com[:] = self.sim.com()[:, :2]
         self._prev_action[:] = self._action
         self._action[:] = a
         k = self.sample_index()[None, :] + np.arange(self.chunks)[:, None]  # (chunks, N)
@@ -270,21 +277,55 @@ class CommandCore:
         self.gen.advance(self.chunks)
         return diverged
 
-    def _capture_point_offsets(self) -> None:
-        """Capture-point stepping (``OnlineGait`` module doc, item 1): the measured capture point
-        ξ = c + ċ/ω, ω = √(g/z_c) (the linear inverted pendulum's divergent component, Pratt 2006,
-        Englsberger 2015), against the reference's at the present sample; the next step committed moves by
-        gain × (|Δξ| − deadband) along Δξ, at most ``capture_point.max``."""
-        cfg = self.config
+    def _pelvis_yaw(self) -> Array:
+        """Each robot's pelvis heading: the ZYX Euler yaw of its measured quaternion (x, y, z, w)."""
+        x, y, z, w = (self.sim.q[:, 3 + j] for j in range(4))
+        return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+    def _step_action_offsets(self, a: Array) -> Array:
+        """The step action (``step_action``): the policy's own step offset, ``step_action`` × a metres along the
+        pelvis heading (a[:, 0]) and to its left (a[:, 1]), in the world frame. The generator moves the next step
+        by it at its commit and again at its lift-off, within the step limits (``OnlineGait.set_step_offset``)."""
+        yaw = self._pelvis_yaw()
+        c, s = np.cos(yaw), np.sin(yaw)
+        d = self.config.step_action * a
+        return np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]], axis=1)
+
+    def capture_point_error(self) -> Array:
+        """Δξ, (N, 2) world frame: the measured capture point ξ = c + ċ/ω, ω = √(g/z_c) (the linear inverted
+        pendulum's divergent component, Pratt 2006, Englsberger 2015; ċ over the last control period) less the
+        reference's at the present sample. No side effects (the last period's COG moves on in :meth:`apply`)."""
         c = self.sim.com()[:, :2]
-        cdot = (c - self._cp_com) / self.control_dt  # the COG's velocity over the last control period
-        self._cp_com[:] = c
+        cdot = (c - self._cp_com) / self.control_dt
         slot = self.sample_index() % RING
         R = self.gen.rings
-        err = (c + cdot / self._omega) - (R["com"][self._rows, slot, :2] + R["com_vel"][self._rows, slot] / self._omega)
+        ref = R["com"][self._rows, slot, :2] + R["com_vel"][self._rows, slot] / self._omega
+        return c + cdot / self._omega - ref
+
+    def _capture_point_step(self, err: Array, gain: float) -> Array:
+        """Capture-point stepping's offset: gain × (|Δξ| − deadband) along Δξ, at most ``capture_point.max``."""
+        cfg = self.config
         size = np.linalg.norm(err, axis=1)
-        excess = np.clip(cfg.capture_point_gain * (size - cfg.capture_point_deadband), 0.0, cfg.capture_point_max)
-        self.gen.set_step_offset(err * (excess / np.maximum(size, 1e-12))[:, None])
+        excess = np.clip(gain * (size - cfg.capture_point_deadband), 0.0, cfg.capture_point_max)
+        return err * (excess / np.maximum(size, 1e-12))[:, None]
+
+    def capture_point_step_action(self, gain: float) -> Array:
+        """The step action (``step_action``) that asks for capture-point stepping with ``gain`` now, (N, 2) in
+        [-1, 1]: :meth:`_capture_point_step`'s offset in the pelvis-heading frame / ``step_action`` (the scripted
+        teacher's step action, ``agents.teacher``)."""
+        if self.config.step_action <= 0.0:
+            raise EnvConfigError("step_action: the env has no step action (step_action is 0)")
+        off = self._capture_point_step(self.capture_point_error(), gain)
+        yaw = self._pelvis_yaw()
+        c, s = np.cos(yaw), np.sin(yaw)
+        local = np.stack([c * off[:, 0] + s * off[:, 1], -s * off[:, 0] + c * off[:, 1]], axis=1)
+        return np.clip(local / self.config.step_action, -1.0, 1.0)
+
+    def _capture_point_offsets(self) -> Array:
+        """Capture-point stepping (``OnlineGait`` module doc, item 1): the next step committed moves by
+        gain × (|Δξ| − deadband) along Δξ (:meth:`capture_point_error`), at most ``capture_point.max``: the
+        offset returned, (N, 2) world frame."""
+        return self._capture_point_step(self.capture_point_error(), self.config.capture_point_gain)
 
     # -- observation and reward -----------------------------------------------------------------------------
     def evaluate(

@@ -157,7 +157,7 @@ class Rh1WalkV1Env(gym.Env):
         self.config = EnvConfig.from_yaml_and_kwargs(config, **kwargs)
         self.core = CommandCore(1, self.config, parallel=False)
         self.core.footsteps_in_info = render_mode == "rerun"  # RerunRecorderWrapper sets it too
-        self.action_space = spaces.Box(-1.0, 1.0, (self.core.nj,), dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (self.core.n_action,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE_V1,), dtype=np.float32)
         self.observation_structure = observation_structure_v1()
         self.metadata = {**self.metadata, "render_fps": round(self.config.control_frequency)}

@@ -60,8 +60,7 @@ class Rh1WalkVectorEnv(VectorEnv):
         self.config = EnvConfig.from_yaml_and_kwargs(config, **kwargs)
         self.core = self.core_class(self.num_envs, self.config, parallel=parallel)
         self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
-        nj = self.core.nj
-        self.single_action_space = spaces.Box(-1.0, 1.0, (nj,), dtype=np.float32)
+        self.single_action_space = spaces.Box(-1.0, 1.0, (self.core.n_action,), dtype=np.float32)
         self.single_observation_space = spaces.Box(-np.inf, np.inf, (self.obs_size,), dtype=np.float32)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)

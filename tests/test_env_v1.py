@@ -101,6 +101,9 @@ def test_bad_commands_raise(command, match) -> None:
         ({"command_zero_probability": 2.0}, "commands.zero_probability"),
         ({"capture_point_gain": -1.0}, "capture_point.gain"),
         ({"capture_point_deadband": float("nan")}, "capture_point.deadband"),
+        ({"step_action": -0.1}, "step_action"),
+        ({"step_action": float("nan")}, "step_action"),
+        ({"step_action": 0.5}, "step_action"),
     ],
 )
 def test_bad_command_config_names_the_field(kwargs, match) -> None:
@@ -169,3 +172,63 @@ def test_pose_action_mode_targets_the_standing_pose() -> None:
     for _ in range(50):
         env.step(a)
     assert abs(core.sim.q[0, 7 + j] - (pose[j] + 0.25 * 0.4)) < 0.02
+
+
+def test_step_action_moves_the_next_step_by_its_offset_along_the_pelvis_heading() -> None:
+    """step_action: two more action numbers, the next step's offset (ahead, left) in the pelvis-heading frame.
+    Two robots on the same seed and command, turning; robot 1 asks for a step 5 cm ahead from 3 s on. The
+    first step target that differs differs by exactly 5 cm (the planner is translation-invariant), in the
+    direction of robot 1's pelvis heading (the oracle: the yaw of its measured quaternion, by scipy)."""
+    from scipy.spatial.transform import Rotation
+
+    venv = Rh1WalkV1VectorEnv(2, step_action=0.05)
+    assert venv.single_action_space.shape == (23,)
+    venv.reset(seed=[4, 4], options={"command": [0.1, 0.0, 0.4]})
+    with pytest.raises(ValueError, match="shape"):
+        venv.step(np.zeros((2, 21)))
+    a = np.zeros((2, 23))
+    headings = []
+    for t in range(300):
+        if t == 150:
+            a[1, 21] = 1.0
+        _, _, term, trunc, info = venv.step(a)
+        assert not (term.any() or trunc.any())
+        q = venv.core.sim.q[1]
+        headings.append(Rotation.from_quat(q[3:7]).as_euler("ZYX")[0])
+        d = info["footsteps"][1, 2, :2] - info["footsteps"][0, 2, :2]
+        if np.abs(d).max() > 1e-9:
+            break
+    else:
+        raise AssertionError("no step moved")
+    assert t > 150
+    np.testing.assert_allclose(np.linalg.norm(d), 0.05, atol=1e-9)
+    turned = headings[150 - 1]
+    assert abs(turned) > 0.5  # the robot has turned, so the frame matters
+    assert abs(np.arctan2(d[1], d[0]) - headings[-1]) < 0.1
+    with pytest.raises(EnvConfigError, match="step_action"):
+        gym.make("Rh1Walk-v0", step_action=0.05)
+
+
+def test_capture_point_step_action_asks_for_what_capture_point_stepping_does() -> None:
+    """The step action that ``capture_point_step_action(g)`` gives (the scripted teacher's) moves the steps as the
+    env's own capture-point stepping with gain g does: the same seed, pushes of 15 N·s, the same footsteps. The
+    oracle is the capture_point section's path, which does not go through the action or the pelvis frame."""
+    kw = {"push_impulse": (15.0, 15.0), "push_interval": (1.0, 2.0)}
+    a_env = Rh1WalkV1VectorEnv(1, capture_point_gain=1.0, **kw)
+    b_env = Rh1WalkV1VectorEnv(1, step_action=0.15, **kw)
+    for env in (a_env, b_env):
+        env.reset(seed=7, options={"command": [0.15, 0.0, 0.1]})
+    moved = 0
+    for _ in range(200):
+        step = b_env.core.capture_point_step_action(1.0)
+        assert np.abs(step).max() <= 1.0
+        moved += int(np.abs(step).max() > 0)
+        _, _, term_a, _, info_a = a_env.step(np.zeros((1, 21)))
+        _, _, term_b, _, info_b = b_env.step(np.concatenate([np.zeros((1, 21)), step], axis=1))
+        assert term_a[0] == term_b[0]
+        if term_a[0]:
+            break
+        np.testing.assert_allclose(info_b["footsteps"], info_a["footsteps"], atol=1e-9)
+    assert moved > 10  # the pushes moved steps
+    with pytest.raises(EnvConfigError, match="step_action"):
+        a_env.core.capture_point_step_action(1.0)

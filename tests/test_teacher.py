@@ -71,6 +71,39 @@ def test_the_teacher_acts_as_the_scripted_controller_and_resets_per_robot() -> N
     assert not np.allclose(a[0], fresh[0]) and not np.allclose(a[2], fresh[2])
 
 
+def test_the_teacher_asks_for_capture_point_steps_through_the_step_action() -> None:
+    """With the env's step action on, the teacher's 21 joint numbers are the scripted controller's and its 2 step
+    numbers ask for capture-point stepping with its ``step_gain`` (``CommandCore.capture_point_step_action``);
+    without a gain, a zero step. Pushed robots, so that the steps move."""
+    kw = {**RESIDUAL, "step_action": 0.15, "push_impulse": (15.0, 15.0), "push_interval": (1.0, 2.0)}
+    env = RslRlVecEnv(
+        3, seed=2, max_episode_length=1000, **{k: tuple(v) if isinstance(v, list) else v for k, v in kw.items()}
+    )
+    obs = env.get_observations()
+    assert env.num_actions == 23
+    teacher = ScriptedTeacher(obs, {"teacher": ["policy"]}, "teacher", 23, step_gain=1.0)
+    teacher.attach(env)
+    still = ScriptedTeacher(obs, {"teacher": ["policy"]}, "teacher", 23)
+    still.attach(env)
+    ref = ScriptedPolicy(env)
+    moved = 0
+    for _ in range(150):
+        want = env.core.capture_point_step_action(1.0)
+        a = teacher(obs)
+        np.testing.assert_array_equal(
+            a[:, :21].numpy(), ref(obs["policy"].numpy().astype(np.float64)).astype(np.float32)
+        )
+        np.testing.assert_array_equal(a[:, 21:].numpy(), want.astype(np.float32))
+        assert not still(obs)[:, 21:].any()
+        moved += int(np.abs(want).max() > 0)
+        obs, _, done, _ = env.step(a)
+        if done.any():
+            break
+    assert moved > 10
+    with pytest.raises(ValueError, match="23 numbers"):
+        ScriptedTeacher(obs, {"teacher": ["policy"]}, "teacher", 21).attach(env)
+
+
 def test_the_teacher_phase_teaches_the_scripted_actions_and_ppo_starts_from_them(tmp_path) -> None:
     """After the DAgger phase the student's actions are nearer the scripted controller's than the untrained
     actor's (on robots it never saw: another seed), PPO's first checkpoint is the student, one curve and one
@@ -131,6 +164,8 @@ def test_the_teacher_phase_teaches_the_scripted_actions_and_ppo_starts_from_them
         ({"teacher": {"minutes": 1, "gains": [0.4]}}, "teacher.gains must be a mapping"),
         ({"teacher": {"minutes": 1}, "env": {**RESIDUAL, "action_mode": "pose"}}, "teacher needs env.action_mode"),
         ({"teacher": [1]}, "teacher must be a mapping"),
+        ({"teacher": {"minutes": 1, "step_gain": 1.0}}, "teacher.step_gain needs env.step_action"),
+        ({"teacher": {"minutes": 1, "step_gain": -1.0}}, "teacher.step_gain must be a number"),
     ],
 )
 def test_bad_teacher_fields_are_named(change, match) -> None:
