@@ -11,6 +11,9 @@ capture_point:                 # v1: capture-point stepping. At each step commit
   gain: 0.0                    #   gain × (|Δξ| − deadband) along Δξ, Δξ = measured − reference capture point
   deadband: 0.03               #   ξ = c + ċ/ω (m); at most max (m). gain 0: off (the default)
   max: 0.15
+step_action: 0.0               # v1: m of step offset at a = ±1 of two more action numbers (the next step's offset
+                               # ahead and to the left of the pelvis heading, moved at commit and lift-off
+                               # within the step limits; added to capture_point's); 0: off (21 actions)
 feedforward: true              # add the reference's contact-consistent inverse-dynamics torques (residual, absolute)
 kp_leg: 2000.0                 # joint PD, N·m/rad (legs) — the scripted controller's gains
 kd_leg: 40.0
