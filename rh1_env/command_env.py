@@ -106,10 +106,9 @@ velocity: reference state initialisation; default [0, 0], standing) and ``captur
 again at its lift-off, moves by gain × (|Δξ| − deadband) along Δξ, the measured capture point
 c + ċ/ω less the reference's; default gain 0, off), ``step_action`` (m; > 0: the action has 23 numbers, the
 last two the policy's own offset of the next step, ahead and to the left of its pelvis heading, × step_action,
-moved as capture-point stepping moves it and added to it; default 0, off) and ``reward_window`` (s, the window of the stride-mean
-rewards); the ``gait`` ranges of v0 are not
-used. ``render_mode="rerun"`` logs every step (the command and the
-measured velocity in ``plots/velocity``).
+moved as capture-point stepping moves it and added to it; default 0, off) and ``reward_window`` (s, the window
+of the stride-mean rewards); the ``gait`` ranges of v0 are not used. ``render_mode="rerun"`` logs every step
+(the command and the measured velocity in ``plots/velocity``).
 
 ## Version history
 
