@@ -40,11 +40,13 @@ def load(path: str | Path) -> tuple[dict, dict]:
 
 
 def at(temporal: dict, entity: str, component: str, t: float):
-    """The latest value of a component at or before t (None if none)."""
+    """The latest value of a component at or before t (None if none), to the timeline's resolution: Rerun keeps
+    ``sim_time`` in whole nanoseconds, and a logged float time can come back just above itself (rerun-sdk 0.46.1
+    stores 3.3799999999997 s as 3.380000000 s), so a time within half a nanosecond after t counts as t."""
     if entity not in temporal:
         return None
     times, comps = temporal[entity]
-    k = np.searchsorted(times, t, side="right") - 1
+    k = np.searchsorted(times, t + 0.5e-9, side="right") - 1
     return None if k < 0 else comps[component][k]
 
 
