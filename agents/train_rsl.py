@@ -525,13 +525,12 @@ class RslRlPolicy:
         self.config = cfg
         actor_cls, actor_cfg = resolve_class(cfg["runner"]["actor"])
         groups = {"actor": list(cfg["runner"]["obs_groups"]["actor"])}
-        from rh1_env.command_core import OBS_SIZE_V1
+        from rh1_env.command_core import OBS_SIZE_V1, action_size
         from rh1_env.rsl_rl_env import PRIVILEGED_SIZE
 
         sizes = {"policy": OBS_SIZE_V1, "critic": OBS_SIZE_V1 + PRIVILEGED_SIZE}
         dummy = TensorDict({g: torch.zeros(1, sizes[g]) for g in sizes}, batch_size=[1])
-        # one number per joint, and the next step's offset with the env's step action (rh1_env.command_core)
-        self.num_actions = 21 + (2 if float(cfg["env"].get("step_action", 0.0)) > 0.0 else 0)
+        self.num_actions = action_size(21, float(cfg["env"].get("step_action", 0.0)))
         self.actor = actor_cls(dummy, groups, "actor", self.num_actions, **actor_cfg)
         state = torch.load(self.path, map_location="cpu", weights_only=False)
         # a PPO checkpoint, or one of a teacher phase's (its student has the actor's network)

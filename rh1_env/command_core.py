@@ -46,6 +46,12 @@ OBS_LAYOUT_V1: tuple[tuple[str, int, str], ...] = (
 OBS_SIZE_V1 = sum(n for _, n, _ in OBS_LAYOUT_V1)
 
 
+def action_size(njoints: int, step_action: float) -> int:
+    """Rh1Walk-v1's action: one number per joint, then, with ``step_action`` > 0, the next step's offset (x, y)
+    in the pelvis-heading frame (:meth:`CommandCore.apply`)."""
+    return njoints + (2 if step_action > 0.0 else 0)
+
+
 def observation_structure_v1() -> dict[str, slice]:
     out, k = {}, 0
     for name, n, _ in OBS_LAYOUT_V1:
@@ -63,8 +69,7 @@ class CommandCore:
         self.sim = make_simulator(cfg.backend, N, config=cfg.sim_config, parallel=parallel)
         self.model = m = self.sim.model
         self.nj = m.njoints
-        # the action: one number per joint, then (step_action) the next step's offset (x, y), pelvis-heading frame
-        self.n_action = self.nj + (2 if cfg.step_action > 0.0 else 0)
+        self.n_action = action_size(self.nj, cfg.step_action)
         leg = leg_mask(m)
         if cfg.action_mode == "torque":
             self.sim.set_pd_gains(0.0, 0.0)
@@ -452,4 +457,4 @@ class CommandCore:
         return out
 
 
-__all__ = ["LEAD", "OBS_LAYOUT_V1", "OBS_SIZE_V1", "CommandCore", "observation_structure_v1"]
+__all__ = ["LEAD", "OBS_LAYOUT_V1", "OBS_SIZE_V1", "CommandCore", "action_size", "observation_structure_v1"]
