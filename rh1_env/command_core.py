@@ -282,17 +282,17 @@ class CommandCore:
         self.gen.advance(self.chunks)
         return diverged
 
-    def _pelvis_yaw(self) -> Array:
-        """Each robot's pelvis heading: the ZYX Euler yaw of its measured quaternion (x, y, z, w)."""
+    def _heading(self) -> tuple[Array, Array]:
+        """cos ψ, sin ψ of each robot's pelvis heading ψ: the ZYX Euler yaw of its measured quaternion (x, y, z, w)."""
         x, y, z, w = (self.sim.q[:, 3 + j] for j in range(4))
-        return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        return np.cos(yaw), np.sin(yaw)
 
     def _step_action_offsets(self, a: Array) -> Array:
         """The step action (``step_action``): the policy's own step offset, ``step_action`` × a metres along the
         pelvis heading (a[:, 0]) and to its left (a[:, 1]), in the world frame. The generator moves the next step
         by it at its commit and again at its lift-off, within the step limits (``OnlineGait.set_step_offset``)."""
-        yaw = self._pelvis_yaw()
-        c, s = np.cos(yaw), np.sin(yaw)
+        c, s = self._heading()
         d = self.config.step_action * a
         return np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]], axis=1)
 
@@ -321,8 +321,7 @@ class CommandCore:
         if self.config.step_action <= 0.0:
             raise EnvConfigError("step_action: the env has no step action (step_action is 0)")
         off = self._capture_point_step(self.capture_point_error(), gain)
-        yaw = self._pelvis_yaw()
-        c, s = np.cos(yaw), np.sin(yaw)
+        c, s = self._heading()
         local = np.stack([c * off[:, 0] + s * off[:, 1], -s * off[:, 0] + c * off[:, 1]], axis=1)
         return np.clip(local / self.config.step_action, -1.0, 1.0)
 
