@@ -159,6 +159,7 @@ POLICY_ENV = (
     "capture_point_deadband",
     "capture_point_max",
     "step_action",
+    "step_action_deadband",
 )
 
 

@@ -14,6 +14,8 @@ capture_point:                 # v1: capture-point stepping. At each step commit
 step_action: 0.0               # v1: m of step offset at a = ±1 of two more action numbers (the next step's offset
                                # ahead and to the left of the pelvis heading, moved at commit and lift-off
                                # within the step limits; added to capture_point's); 0: off (21 actions)
+step_action_deadband: 0.0      # v1: a step action of norm up to this moves nothing, the rest is rescaled to reach
+                               # step_action at ±1 (docs/gait.md); 0: none
 feedforward: true              # add the reference's contact-consistent inverse-dynamics torques (residual, absolute)
 kp_leg: 2000.0                 # joint PD, N·m/rad (legs) — the scripted controller's gains
 kd_leg: 40.0

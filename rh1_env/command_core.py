@@ -46,6 +46,23 @@ OBS_LAYOUT_V1: tuple[tuple[str, int, str], ...] = (
 OBS_SIZE_V1 = sum(n for _, n, _ in OBS_LAYOUT_V1)
 
 
+def _deadband(a: Array, d: float) -> Array:
+    """Radial deadband of the step action (``step_action_deadband``): 0 where |a| ≤ d, else
+    a (|a| − d) / ((1 − d) |a|)."""
+    if d <= 0.0:
+        return a
+    size = np.linalg.norm(a, axis=1, keepdims=True)
+    return a * (np.maximum(size - d, 0.0) / ((1.0 - d) * np.maximum(size, 1e-12)))
+
+
+def _deadband_inverse(b: Array, d: float) -> Array:
+    """The step action whose :func:`_deadband` is b: 0 for b = 0, else b (d + (1 − d) |b|) / |b|."""
+    if d <= 0.0:
+        return b
+    size = np.linalg.norm(b, axis=1, keepdims=True)
+    return np.where(size > 0.0, b * ((d + (1.0 - d) * size) / np.maximum(size, 1e-300)), 0.0)
+
+
 def action_size(njoints: int, step_action: float) -> int:
     """Rh1Walk-v1's action: one number per joint, then, with ``step_action`` > 0, the next step's offset (x, y)
     in the pelvis-heading frame (:meth:`CommandCore.apply`)."""
@@ -291,9 +308,11 @@ class CommandCore:
     def _step_action_offsets(self, a: Array) -> Array:
         """The step action (``step_action``): the policy's own step offset, ``step_action`` × a metres along the
         pelvis heading (a[:, 0]) and to its left (a[:, 1]), in the world frame. The generator moves the next step
-        by it at its commit and again at its lift-off, within the step limits (``OnlineGait.set_step_offset``)."""
+        by it at its commit and again at its lift-off, within the step limits (``OnlineGait.set_step_offset``).
+        With ``step_action_deadband`` d, a step action of norm |a| ≤ d moves nothing and a larger one moves
+        a (|a| − d) / ((1 − d) |a|): the small outputs a network gives on every step leave the steps alone."""
         c, s = self._heading()
-        d = self.config.step_action * a
+        d = self.config.step_action * _deadband(a, self.config.step_action_deadband)
         return np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]], axis=1)
 
     def capture_point_error(self) -> Array:
@@ -323,7 +342,7 @@ class CommandCore:
         off = self._capture_point_step(self.capture_point_error(), gain)
         c, s = self._heading()
         local = np.stack([c * off[:, 0] + s * off[:, 1], -s * off[:, 0] + c * off[:, 1]], axis=1)
-        return np.clip(local / self.config.step_action, -1.0, 1.0)
+        return np.clip(_deadband_inverse(local / self.config.step_action, self.config.step_action_deadband), -1.0, 1.0)
 
     def _capture_point_offsets(self) -> Array:
         """Capture-point stepping (``OnlineGait`` module doc, item 1): the next step committed moves by

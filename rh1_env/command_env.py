@@ -19,7 +19,8 @@ standing pose + ``residual_scale``·a, for policies that learn without the refer
 With ``step_action`` > 0, ``Box(-1, 1, (23,))``: the last two numbers a_s move the next step by
 ``step_action``·a_s metres, ahead of and to the left of the pelvis heading (the generator's step offset: taken
 at the step's commit and again at its lift-off, within the step limits; closing steps and swinging feet do not
-move), so that a policy can change its steps, not only its joints. ``action_rate`` counts the joints only.
+move), so that a policy can change its steps, not only its joints; with ``step_action_deadband`` d, a_s of norm
+≤ d moves nothing and a larger one a_s (|a_s| − d) / ((1 − d) |a_s|). ``action_rate`` counts the joints only.
 
 ## Observation space
 
@@ -106,7 +107,8 @@ velocity: reference state initialisation; default [0, 0], standing) and ``captur
 again at its lift-off, moves by gain × (|Δξ| − deadband) along Δξ, the measured capture point
 c + ċ/ω less the reference's; default gain 0, off), ``step_action`` (m; > 0: the action has 23 numbers, the
 last two the policy's own offset of the next step, ahead and to the left of its pelvis heading, × step_action,
-moved as capture-point stepping moves it and added to it; default 0, off) and ``reward_window`` (s, the window
+moved as capture-point stepping moves it and added to it; default 0, off), ``step_action_deadband`` (the step
+action's radial deadband, default 0) and ``reward_window`` (s, the window
 of the stride-mean rewards); the ``gait`` ranges of v0 are not used. ``render_mode="rerun"`` logs every step
 (the command and the measured velocity in ``plots/velocity``).
 
@@ -115,7 +117,8 @@ of the stride-mean rewards); the ``gait`` ranges of v0 are not used. ``render_mo
 * v1: velocity commands, online references, 20 s episodes, observation with the command (105 numbers),
   velocity and yaw-rate rewards. Before any release (0.1.0) its footsteps moved from being committed
   at lift-off to the landing before (references differ after a command change); ``action_mode`` pose
-  ``reference_init``, ``capture_point`` and ``step_action`` were added with defaults that change nothing; so were the
+  ``reference_init``, ``capture_point``, ``step_action`` and
+  ``step_action_deadband`` were added with defaults that change nothing; so were the
   reward terms velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip and contact_force (weight 0),
   ``reward_window`` and ``max_com_error`` (0).
 * v0: one precomputed 8-step gait per episode (``rh1_env.walk_env``).

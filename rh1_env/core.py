@@ -151,6 +151,7 @@ class EnvConfig:
     capture_point_deadband: float = 0.03  # m
     capture_point_max: float = 0.15  # m, the largest step offset
     step_action: float = 0.0  # v1: m of step offset at a step action of ±1 (two more action numbers); 0: off
+    step_action_deadband: float = 0.0  # v1: step actions of norm up to this move nothing (the rest rescaled)
     min_pelvis_height: float = 0.45
     max_com_error: float = 0.0  # v1: end the episode when the COG strays this far (m) from the reference's; 0: off
     max_tilt: float = 0.8
@@ -306,6 +307,7 @@ class EnvConfig:
         out["capture_point_deadband"] = _num(c.capture_point_deadband, "capture_point.deadband", 0.0, 1.0)
         out["capture_point_max"] = _num(c.capture_point_max, "capture_point.max", 0.0, 1.0)
         out["step_action"] = _num(c.step_action, "step_action", 0.0, 0.3)
+        out["step_action_deadband"] = _num(c.step_action_deadband, "step_action_deadband", 0.0, 0.9)
         out["reward_window"] = _num(c.reward_window, "reward_window", 0.0, 100.0, strict=True)
         out["reference_init"] = _range(c.reference_init, "reference_init")
         if not 0.0 <= out["reference_init"][0] <= out["reference_init"][1] <= 20.0:
@@ -538,7 +540,7 @@ class WalkCore:
             raise EnvConfigError("reference_init: Rh1Walk-v0 starts every episode at its gait's start; use Rh1Walk-v1")
         if config.capture_point_gain > 0.0:
             raise EnvConfigError("capture_point.gain: Rh1Walk-v0 replays a precomputed gait; use Rh1Walk-v1")
-        if config.step_action > 0.0:
+        if config.step_action > 0.0 or config.step_action_deadband > 0.0:
             raise EnvConfigError("step_action: Rh1Walk-v0 replays a precomputed gait; use Rh1Walk-v1")
         self.mg = m.total_mass * float(np.linalg.norm(m.gravity))
         self._rows = np.arange(N)

@@ -104,6 +104,9 @@ def test_bad_commands_raise(command, match) -> None:
         ({"step_action": -0.1}, "step_action"),
         ({"step_action": float("nan")}, "step_action"),
         ({"step_action": 0.5}, "step_action"),
+        ({"step_action_deadband": -0.1}, "step_action_deadband"),
+        ({"step_action_deadband": 1.0}, "step_action_deadband"),
+        ({"step_action_deadband": float("nan")}, "step_action_deadband"),
     ],
 )
 def test_bad_command_config_names_the_field(kwargs, match) -> None:
@@ -207,15 +210,42 @@ def test_step_action_moves_the_next_step_by_its_offset_along_the_pelvis_heading(
     assert abs(np.arctan2(d[1], d[0]) - headings[-1]) < 0.1
     with pytest.raises(EnvConfigError, match="step_action"):
         gym.make("Rh1Walk-v0", step_action=0.05)
+    with pytest.raises(EnvConfigError, match="step_action"):
+        gym.make("Rh1Walk-v0", step_action_deadband=0.2)
 
 
-def test_capture_point_step_action_asks_for_what_capture_point_stepping_does() -> None:
+def test_step_action_deadband_leaves_small_actions_out_and_rescales_the_rest() -> None:
+    """step_action_deadband d: a step action of norm ≤ d moves nothing; a larger one moves by
+    step_action × (|a| − d) / (1 − d) along a. Three robots on one seed and command; from 3 s on robot 1 asks for
+    0.45 (d = 0.5), robot 2 for 0.75 straight ahead: robot 1's steps are robot 0's (zero action) to the bit, robot
+    2's first moved step lands 0.05 × 0.25 / 0.5 = 0.025 m from robot 0's (the closed form)."""
+    venv = Rh1WalkV1VectorEnv(3, step_action=0.05, step_action_deadband=0.5)
+    venv.reset(seed=[4, 4, 4], options={"command": [0.1, 0.0, 0.0]})
+    a = np.zeros((3, 23))
+    for t in range(300):
+        if t == 150:
+            a[1, 21], a[2, 21] = 0.45, 0.75
+        _, _, term, _, info = venv.step(a)
+        assert not term.any()
+        steps = info["footsteps"]
+        np.testing.assert_array_equal(steps[1], steps[0])
+        d = steps[2, 2, :2] - steps[0, 2, :2]
+        if np.abs(d).max() > 1e-9:
+            break
+    else:
+        raise AssertionError("no step moved")
+    np.testing.assert_allclose(np.linalg.norm(d), 0.025, atol=1e-9)
+
+
+@pytest.mark.parametrize("deadband", [0.0, 0.3])
+def test_capture_point_step_action_asks_for_what_capture_point_stepping_does(deadband) -> None:
     """The step action that ``capture_point_step_action(g)`` gives (the scripted teacher's) moves the steps as the
-    env's own capture-point stepping with gain g does: the same seed, pushes of 15 N·s, the same footsteps. The
-    oracle is the capture_point section's path, which does not go through the action or the pelvis frame."""
+    env's own capture-point stepping with gain g does: the same seed, pushes of 15 N·s, the same footsteps, with
+    and without a step-action deadband. The oracle is the capture_point section's path, which does not go through
+    the action, its deadband or the pelvis frame."""
     kw = {"push_impulse": (15.0, 15.0), "push_interval": (1.0, 2.0)}
     a_env = Rh1WalkV1VectorEnv(1, capture_point_gain=1.0, **kw)
-    b_env = Rh1WalkV1VectorEnv(1, step_action=0.15, **kw)
+    b_env = Rh1WalkV1VectorEnv(1, step_action=0.15, step_action_deadband=deadband, **kw)
     for env in (a_env, b_env):
         env.reset(seed=7, options={"command": [0.15, 0.0, 0.1]})
     moved = 0
