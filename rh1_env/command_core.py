@@ -87,6 +87,8 @@ class CommandCore:
         self.model = m = self.sim.model
         self.nj = m.njoints
         self.n_action = action_size(self.nj, cfg.step_action)
+        if cfg.step_action_deadband > 0.0 and cfg.step_action <= 0.0:
+            raise EnvConfigError("step_action_deadband: the env has no step action (step_action is 0)")
         leg = leg_mask(m)
         if cfg.action_mode == "torque":
             self.sim.set_pd_gains(0.0, 0.0)

@@ -107,6 +107,7 @@ def test_bad_commands_raise(command, match) -> None:
         ({"step_action_deadband": -0.1}, "step_action_deadband"),
         ({"step_action_deadband": 1.0}, "step_action_deadband"),
         ({"step_action_deadband": float("nan")}, "step_action_deadband"),
+        ({"step_action_deadband": 0.2}, "step_action_deadband"),  # without a step action
     ],
 )
 def test_bad_command_config_names_the_field(kwargs, match) -> None:
