@@ -173,6 +173,21 @@ def breakdown(
     return out
 
 
+def parse_set(items: list[str]) -> dict:
+    """``--set NAME=VALUE …`` as Rh1Walk-v1 keyword arguments: a number, or a tuple for ``a,b``."""
+    env_kwargs: dict = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise SystemExit(f"--set {item!r}: expected NAME=VALUE")
+        try:
+            parts = [float(x) for x in value.split(",")]
+        except ValueError:
+            raise SystemExit(f"--set {item!r}: {name} must be a number or numbers a,b") from None
+        env_kwargs[name] = tuple(parts) if len(parts) > 1 else parts[0]
+    return env_kwargs
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--policy", default="scripted", help="scripted, scripted:GAINS, zero or a checkpoint (.pt, .zip)")
@@ -186,13 +201,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--measure", choices=("heading", "chord"), default="heading", help="--breakdown's velocity measure")
     ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE", help="Rh1Walk-v1 arguments (a,b for a range)")
     args = ap.parse_args(argv)
-    env_kwargs = {}
-    for item in args.set:
-        name, sep, value = item.partition("=")
-        if not sep:
-            raise SystemExit(f"--set {item!r}: expected NAME=VALUE")
-        parts = [float(x) for x in value.split(",")]
-        env_kwargs[name] = tuple(parts) if len(parts) > 1 else parts[0]
+    env_kwargs = parse_set(args.set)
     if args.breakdown:
         t0 = time.perf_counter()
         print(

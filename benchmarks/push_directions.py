@@ -123,13 +123,9 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     if args.impulse <= 0.0:
         raise SystemExit(f"--impulse must be > 0 N·s, got {args.impulse}")
-    env_kwargs = {}
-    for item in args.set:
-        name, sep, value = item.partition("=")
-        if not sep:
-            raise SystemExit(f"--set {item!r}: expected NAME=VALUE")
-        parts = [float(x) for x in value.split(",")]
-        env_kwargs[name] = tuple(parts) if len(parts) > 1 else parts[0]
+    from agents.command_eval import parse_set
+
+    env_kwargs = parse_set(args.set)
     t0 = time.perf_counter()
     records = run(args.policy, args.impulse, args.episodes, args.seed, args.seconds, **env_kwargs)
     falls = len({p["robot"] for p in records if p["fatal"]})

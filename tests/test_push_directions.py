@@ -60,3 +60,17 @@ def test_pushes_and_fatal_ones_match_the_envs_counters() -> None:
     fatal = {p["robot"] for p in records if p["fatal"]}
     assert fatal == set(np.flatnonzero(fell & (pushes_at_end > 0)).tolist())
     assert fatal  # the zero action falls under such pushes
+
+
+def test_set_arguments_are_parsed_and_bad_ones_named() -> None:
+    """``--set`` (shared with ``agents.command_eval``): numbers and a,b ranges; a malformed item is named."""
+    from agents.command_eval import parse_set
+
+    assert parse_set(["capture_point_gain=1", "push_impulse=8,12"]) == {
+        "capture_point_gain": 1.0,
+        "push_impulse": (8.0, 12.0),
+    }
+    with pytest.raises(SystemExit, match="capture_point_gain"):
+        parse_set(["capture_point_gain=x"])
+    with pytest.raises(SystemExit, match="NAME=VALUE"):
+        parse_set(["push_impulse"])
