@@ -60,15 +60,15 @@ def run(spec: str, impulse: float, episodes: int, seed: int, seconds: float = 20
     alive = np.ones(n, dtype=bool)  # robots still in their first episode (a fallen one is reset and walks on)
 
     def recorded(body, force, duration, robots):
+        cos_h, sin_h = core._heading()  # the pelvis heading the step action and capture-point stepping use
+        k_all = core.sample_index() % RING
+        R = core.gen.rings
         for i in robots:
             if not alive[i]:
                 continue
-            q = sim.q[i]
-            yaw = math.atan2(2.0 * (q[6] * q[5] + q[3] * q[4]), 1.0 - 2.0 * (q[4] ** 2 + q[5] ** 2))
-            k = core.sample_index()[i] % RING
-            R = core.gen.rings
-            rel = math.atan2(force[1], force[0]) - yaw
-            rel = math.atan2(math.sin(rel), math.cos(rel))
+            k = k_all[i]
+            c, s = cos_h[i], sin_h[i]
+            rel = math.atan2(-s * force[0] + c * force[1], c * force[0] + s * force[1])  # in the heading frame
             pushes.append(
                 {
                     "robot": int(i),
