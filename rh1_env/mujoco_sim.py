@@ -61,6 +61,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 import dynamics as dyn
@@ -149,10 +150,9 @@ class MujocoBatchSimulator:
         self._apply_floor()
         self._data = [mujoco.MjData(self.mjmodel) for _ in range(n)]
         self._non_foot = np.zeros(n, dtype=bool)
-        # for the recorder (rh1 view): every body's world pose (R row-major, p) and a per-point floor force
-        # (each MuJoCo contact given to the nearest of our contact points on its body)
+        # for the recorder (rh1 view): every body's world pose (R row-major, p); the per-point floor force is
+        # the contact_force property
         self._world = np.zeros((n, m.nbodies, 12))
-        self.contact_force = np.zeros((n, self.contacts.count, 3))
         ours_of_mj = np.full(self.mjmodel.nbody, -1, dtype=np.int64)
         ours_of_mj[self._body_mj] = np.arange(m.nbodies)
         self._ours_of_mj = ours_of_mj
@@ -455,44 +455,28 @@ class MujocoBatchSimulator:
     # -- measurements ---------------------------------------------------------------------------------------
     def _report(self, r: int) -> None:
         """State and measurements of robot r at its current MuJoCo state (after ``mj_forward``)."""
-        mujoco, mm, d = self._mj, self.mjmodel, self._data[r]
+        mm, d = self.mjmodel, self._data[r]
         self._from_mujoco(r)
         self.applied_torque[r] = d.actuator_force
         world = self._world[r]
         world[:, :9] = d.xmat[self._body_mj]
         world[:, 9:] = d.xpos[self._body_mj]
-        cf = self.contact_force[r]
-        cf[:] = 0.0
         out = self.measurements[r]
         out[:] = 0.0
         out[MEAS_COM : MEAS_COM + 3] = d.subtree_com[self._root]
+        con = d.contact
+        self._non_foot[r] = _contact_sums(
+            d.ncon,
+            np.ascontiguousarray(con.frame),
+            np.ascontiguousarray(con.pos),
+            np.ascontiguousarray(con.geom2),
+            np.ascontiguousarray(con.efc_address),
+            d.efc_force,
+            mm.geom_bodyid,
+            self._foot_of_body,
+            out,
+        )
         nf = self._sole.shape[0]
-        f6 = np.zeros(6)
-        fz_sum, zmp = 0.0, np.zeros(3)
-        non_foot = False
-        for i in range(d.ncon):
-            con = d.contact[i]
-            mujoco.mj_contactForce(mm, d, i, f6)
-            fw = con.frame.reshape(3, 3).T @ f6[:3]  # on geom2 (the robot), world frame
-            if fw[2] <= 0.0:
-                continue
-            fz_sum += fw[2]
-            zmp += fw[2] * con.pos
-            body = mm.geom_bodyid[con.geom2]
-            pts = self._points_of_body[self._ours_of_mj[body]]
-            if len(pts):
-                W = world[self._ours_of_mj[body]]
-                P = self.contacts.local[pts] @ W[:9].reshape(3, 3).T + W[9:]
-                P[:, 2] -= self.contacts.radius[pts]
-                cf[pts[np.argmin(np.sum((P - con.pos) ** 2, axis=1))]] += fw
-            foot = self._foot_of_body[body]
-            if foot >= 0:
-                out[MEAS_FEET + 3 * foot : MEAS_FEET + 3 * foot + 3] += fw
-            else:
-                non_foot = True
-        out[MEAS_FZ] = fz_sum
-        if fz_sum > 0.0:
-            out[MEAS_ZMP : MEAS_ZMP + 3] = zmp / fz_sum
         o = MEAS_FEET + 3 * nf
         for f in range(nf):
             T = self._sole[f]
@@ -501,7 +485,31 @@ class MujocoBatchSimulator:
             out[o + 4 * f : o + 4 * f + 3] = R @ T[10:13] + d.xpos[b]
             c = R @ T[1:10].reshape(3, 3)[:, 0]
             out[o + 4 * f + 3] = math.atan2(c[1], c[0])
-        self._non_foot[r] = non_foot
+
+    @property
+    def contact_force(self) -> Array:
+        """Each MuJoCo contact's floor force (world frame) given to the nearest of our contact points on its
+        body: (N, points, 3), for the recorder (``rh1 view``). Computed on access from the robots' current
+        MuJoCo data (the state of the last step), so stepping without a recorder does not pay for it."""
+        mujoco, mm = self._mj, self.mjmodel
+        cf = np.zeros((self.num_robots, self.contacts.count, 3))
+        f6 = np.zeros(6)
+        for r, d in enumerate(self._data):
+            world = self._world[r]
+            for i in range(d.ncon):
+                con = d.contact[i]
+                mujoco.mj_contactForce(mm, d, i, f6)
+                fw = con.frame.reshape(3, 3).T @ f6[:3]  # on geom2 (the robot), world frame
+                if fw[2] <= 0.0:
+                    continue
+                ours = self._ours_of_mj[mm.geom_bodyid[con.geom2]]
+                pts = self._points_of_body[ours]
+                if len(pts):
+                    W = world[ours]
+                    P = self.contacts.local[pts] @ W[:9].reshape(3, 3).T + W[9:]
+                    P[:, 2] -= self.contacts.radius[pts]
+                    cf[r, pts[np.argmin(np.sum((P - con.pos) ** 2, axis=1))]] += fw
+        return cf
 
     def foot_forces(self) -> Array:
         """Total floor force on each foot, world frame: (N, nfeet, 3)."""
@@ -531,6 +539,61 @@ class MujocoBatchSimulator:
     def contact_count(self, robot: int = 0) -> int:
         """MuJoCo's active contacts of one robot (for the checks)."""
         return int(self._data[robot].ncon)
+
+
+@njit(cache=True, nogil=True)
+def _contact_sums(
+    ncon: int,
+    frame: Array,
+    pos: Array,
+    geom2: NDArray,
+    efc_address: NDArray,
+    efc_force: Array,
+    geom_bodyid: NDArray,
+    foot_of_body: NDArray,
+    out: Array,
+) -> bool:
+    """Σ f_z, the centre of pressure Σ f_z p / Σ f_z and each foot's total floor force over MuJoCo's contacts,
+    into ``out`` (``dynamics.simulator.MEAS_*`` layout); True if a body other than the feet pushes on the floor.
+
+    A contact's force in its frame is ``efc_force[efc_address : efc_address + 3]`` (what ``mj_contactForce``
+    copies for an elliptic cone, condim 3), turned into the world frame on geom2 (the robot) by the contact
+    frame's transpose, f_w = Fᵀ f, summed in the order of the Python loop it replaces (bit for bit)."""
+    fz_sum = 0.0
+    zx = 0.0
+    zy = 0.0
+    zz = 0.0
+    non_foot = False
+    for i in range(ncon):
+        a = efc_address[i]
+        if a < 0:  # excluded contact: no force
+            continue
+        f0 = efc_force[a]
+        f1 = efc_force[a + 1]
+        f2 = efc_force[a + 2]
+        w0 = frame[i, 0] * f0 + frame[i, 3] * f1 + frame[i, 6] * f2
+        w1 = frame[i, 1] * f0 + frame[i, 4] * f1 + frame[i, 7] * f2
+        w2 = frame[i, 2] * f0 + frame[i, 5] * f1 + frame[i, 8] * f2
+        if w2 <= 0.0:
+            continue
+        fz_sum += w2
+        zx += w2 * pos[i, 0]
+        zy += w2 * pos[i, 1]
+        zz += w2 * pos[i, 2]
+        foot = foot_of_body[geom_bodyid[geom2[i]]]
+        if foot >= 0:
+            k = MEAS_FEET + 3 * foot
+            out[k] += w0
+            out[k + 1] += w1
+            out[k + 2] += w2
+        else:
+            non_foot = True
+    out[MEAS_FZ] = fz_sum
+    if fz_sum > 0.0:
+        out[MEAS_ZMP] = zx / fz_sum
+        out[MEAS_ZMP + 1] = zy / fz_sum
+        out[MEAS_ZMP + 2] = zz / fz_sum
+    return non_foot
 
 
 def _quat_matrix(q: Array) -> Array:

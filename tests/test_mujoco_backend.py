@@ -214,3 +214,70 @@ def test_both_backends_implement_the_physics_interface():
                 want = list(inspect.signature(proto).parameters)
                 have = list(inspect.signature(getattr(type(sim), name)).parameters)
                 assert have[: len(want)] == want, f"{backend}.{name}{have} is not the interface's {want}"
+
+
+def _contact_oracle(sim, r):
+    """Σ f_z, ZMP, each foot's force and whether a non-foot body pushes, from MuJoCo's ``mj_contactForce``
+    per contact, summed here in Python (the oracle of the compiled sums in ``MujocoBatchSimulator``)."""
+    m, d, f6 = sim.mjmodel, sim._data[r], np.zeros(6)
+    feet, fz, zmp, non_foot = np.zeros((2, 3)), 0.0, np.zeros(3), False
+    for i in range(d.ncon):
+        mujoco.mj_contactForce(m, d, i, f6)
+        fw = d.contact[i].frame.reshape(3, 3).T @ f6[:3]
+        if fw[2] <= 0.0:
+            continue
+        fz += fw[2]
+        zmp += fw[2] * d.contact[i].pos
+        foot = sim._foot_of_body[m.geom_bodyid[d.contact[i].geom2]]
+        if foot >= 0:
+            feet[foot] += fw
+        else:
+            non_foot = True
+    return feet, fz, zmp, non_foot
+
+
+def _check_against_oracle(sim, r):
+    from dynamics.simulator import MEAS_FEET, MEAS_FZ, MEAS_ZMP
+
+    feet, fz, zmp, non_foot = _contact_oracle(sim, r)
+    meas = sim.measurements[r]
+    np.testing.assert_allclose(meas[MEAS_FEET : MEAS_FEET + 6], feet.ravel(), rtol=1e-12, atol=1e-9)
+    assert meas[MEAS_FZ] == pytest.approx(fz, rel=1e-12, abs=1e-9)
+    if fz > 0.0:
+        np.testing.assert_allclose(meas[MEAS_ZMP : MEAS_ZMP + 3], zmp / fz, rtol=1e-12, atol=1e-12)
+    assert sim.non_foot_contact()[r] == non_foot
+    return non_foot
+
+
+def test_mujoco_measurements_match_mj_contact_force():
+    """The compiled contact sums (Σ f_z, ZMP, each foot's force, a non-foot contact) against MuJoCo's own
+    ``mj_contactForce`` per contact, on a walk under random targets and pushes and on a robot lying on
+    its side; the recorder's per-point forces add up to each foot's force."""
+    from dynamics.simulator import MEAS_FEET
+    from rh1_env.command_env import Rh1WalkV1VectorEnv
+
+    env = Rh1WalkV1VectorEnv(
+        4, backend="mujoco", action_mode="pose", push_impulse=(15.0, 25.0), push_interval=(0.5, 1.0)
+    )
+    env.reset(seed=7)
+    sim, rng, checked = env.core.sim, np.random.default_rng(0), 0
+    for _ in range(60):
+        env.step(rng.uniform(-0.4, 0.4, env.action_space.shape))
+        for r, d in enumerate(sim._data):
+            _check_against_oracle(sim, r)
+            checked += d.ncon
+    assert checked > 300  # the walk kept contacts to check (falls end episodes: the robots restart)
+    cf = sim.contact_force
+    for foot in range(2):
+        np.testing.assert_allclose(
+            cf[:, sim.contacts.foot == foot].sum(axis=1),
+            sim.measurements[:, MEAS_FEET + 3 * foot : MEAS_FEET + 3 * foot + 3],
+            rtol=1e-12,
+            atol=1e-9,
+        )
+    s = MujocoBatchSimulator(1)  # lying on its side: arm, hip and leg links on the floor
+    q = s.standing_configuration()
+    q[2], q[3:7] = 0.2, [np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4)]
+    s.reset_robot(0, q)
+    s.step(None, 200)
+    assert s.contact_count() > 0 and _check_against_oracle(s, 0)
