@@ -11,8 +11,9 @@ Metrics, per episode, then averaged over episodes:
 
 - *falls*: episodes terminated before the time limit;
 - *velocity error*: |v̄ − v̄_cmd| over the walking time, v̄ the mean COG velocity in the pelvis heading
-  frame over one stride window (``--window``, 1.7 s = two steps, which averages out the sway from foot
-  to foot), v̄_cmd the mean command over the same window; walking time = windows whose command is
+  frame over one stride window (``--window``; by default two steps of the env's gait, 2 (t_single +
+  t_double) = 1.7 s at ``configs/gait.yaml``'s timing, which averages out the sway from foot to foot),
+  v̄_cmd the mean command over the same window; walking time = windows whose command is
   non-zero throughout; fallen episodes count until the fall. The *chord* column is the measure of the
   tables before 2026-12-15 (the window's displacement in the heading at mid-window), which counts a
   perfect arc short by sin(ωT/2)/(ωT/2) and the sway of a turning walk (``agents.eval_v1.window_errors``);
@@ -67,7 +68,7 @@ def run(
     batch: int = 50,
     seconds: float = 20.0,
     constant: tuple[float, float, float] | None = None,
-    window: float = 1.7,
+    window: float | None = None,
     progress: bool = True,
     **env_kwargs,
 ) -> CommandMetrics:
@@ -105,7 +106,7 @@ def breakdown(
     episodes: int = 100,
     seed: int = 100,
     seconds: float = 20.0,
-    window: float = 1.7,
+    window: float | None = None,
     measure: str = "heading",
 ) -> list[dict]:
     """The velocity error of ``play`` window by window (module doc; ``measure``: ``window_errors``), for the
@@ -123,7 +124,7 @@ def breakdown(
     pol = make_policy(policy, env)
     obs, _ = env.reset(seed=seeds)
     core, sim, rows = env.core, env.core.sim, np.arange(n)
-    steps, W, dt = round(seconds / core.control_dt), round(window / core.control_dt), core.control_dt
+    steps, W, dt = round(seconds / core.control_dt), round(core.window(window) / core.control_dt), core.control_dt
     com, ref = np.zeros((2, steps + 1, n, 2))
     yaw, cmd = np.zeros((steps + 1, n)), np.zeros((steps + 1, n, 3))
     end = np.full(n, steps)
@@ -174,7 +175,8 @@ def breakdown(
 
 
 def parse_set(items: list[str]) -> dict:
-    """``--set NAME=VALUE …`` as Rh1Walk-v1 keyword arguments: a number, or a tuple for ``a,b``."""
+    """``--set NAME=VALUE …`` as Rh1Walk-v1 keyword arguments: a number, or a tuple for ``a,b``; a dotted
+    ``NAME.FIELD=VALUE`` sets one field of a mapping argument (``gait_timing.t_single=0.4``)."""
     env_kwargs: dict = {}
     for item in items:
         name, sep, value = item.partition("=")
@@ -184,7 +186,14 @@ def parse_set(items: list[str]) -> dict:
             parts = [float(x) for x in value.split(",")]
         except ValueError:
             raise SystemExit(f"--set {item!r}: {name} must be a number or numbers a,b") from None
-        env_kwargs[name] = tuple(parts) if len(parts) > 1 else parts[0]
+        val = tuple(parts) if len(parts) > 1 else parts[0]
+        outer, dot, field = name.partition(".")
+        if dot:
+            if not field or not isinstance(env_kwargs.setdefault(outer, {}), dict):
+                raise SystemExit(f"--set {item!r}: expected {outer}.FIELD=VALUE")
+            env_kwargs[outer][field] = val
+        else:
+            env_kwargs[name] = val
     return env_kwargs
 
 
@@ -196,7 +205,12 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--batch", type=int, default=50)
     ap.add_argument("--seconds", type=float, default=20.0, help="episode length (s)")
     ap.add_argument("--constant", default=None, help="vx,vy,wz held for every episode instead of drawn commands")
-    ap.add_argument("--window", type=float, default=1.7, help="velocity averaging window (s)")
+    ap.add_argument(
+        "--window",
+        type=float,
+        default=None,
+        help="velocity averaging window (s; default one stride of the env's gait, 1.7 s at configs/gait.yaml's timing)",
+    )
     ap.add_argument("--breakdown", action="store_true", help="the velocity error by time since a command change")
     ap.add_argument("--measure", choices=("heading", "chord"), default="heading", help="--breakdown's velocity measure")
     ap.add_argument("--set", nargs="*", default=[], metavar="NAME=VALUE", help="Rh1Walk-v1 arguments (a,b for a range)")

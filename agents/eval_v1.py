@@ -24,7 +24,8 @@ Conditions (``--conditions``):
 (the sim-to-sim table of ``docs/sim2sim.md``).
 
 Per controller, condition and simulator (episodes averaged): falls; velocity error |v̄ − v̄_cmd| (v̄ the mean
-COG velocity in the pelvis heading frame over a 1.7 s window, two steps; ``window_errors``) and yaw-rate
+COG velocity in the pelvis heading frame over a window of two steps of the gait, 1.7 s at the default
+timing, ``CommandCore.window``; ``window_errors``) and yaw-rate
 error over the same windows on the walking time (windows with a non-zero command throughout, until a
 fall; ``results.csv`` also has ``velocity_error_chord``, the chord measure of the tables before
 2026-12-15); the measured ZMP inside the reference's support polygon (stance sole) in single support; ZMP
@@ -40,6 +41,7 @@ import itertools
 import json
 import time
 from dataclasses import asdict, dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -143,7 +145,7 @@ def play(
     spec: str,
     seeds: list[int],
     seconds: float = 20.0,
-    window: float = 1.7,
+    window: float | None = None,
     floor: dict | None = None,
     command=None,
     backend: str = "ours",
@@ -156,8 +158,8 @@ def play(
     from agents.policies import make_policy, policy_env_kwargs
 
     n = len(seeds)
-    env = Rh1WalkV1VectorEnv(
-        n, max_episode_steps=None, parallel=n > 1, backend=backend, **policy_env_kwargs(spec), **env_kwargs
+    env = Rh1WalkV1VectorEnv(  # env_kwargs over the policy's own settings (a policy checks them: a mismatch is named)
+        n, max_episode_steps=None, parallel=n > 1, backend=backend, **{**policy_env_kwargs(spec), **env_kwargs}
     )
     env.core.footsteps_in_info = False
     if floor:
@@ -166,7 +168,7 @@ def play(
     obs, _ = env.reset(seed=list(seeds), options=None if command is None else {"command": np.asarray(command, float)})
     core, sim = env.core, env.core.sim
     steps = round(seconds / core.control_dt)
-    W = round(window / core.control_dt)
+    W = round(core.window(window) / core.control_dt)
     com = np.zeros((steps + 1, n, 2))
     yaw = np.zeros((steps + 1, n))
     cmd = np.zeros((steps + 1, n, 3))
@@ -251,19 +253,25 @@ def evaluate(
     seconds: float = 20.0,
     progress: bool = True,
     backends: tuple[str, ...] = ("ours",),
+    env_kwargs: dict | None = None,
 ) -> list[Row]:
-    """Every controller on every condition and simulator (module doc); returns one :class:`Row` each."""
+    """Every controller on every condition and simulator (module doc); returns one :class:`Row` each.
+    ``env_kwargs``: Rh1Walk-v1 settings for every controller (``--set``), under the condition's."""
     from tqdm import tqdm
 
     pushes = PUSHES if pushes is None else pushes
     floor = FLOOR if floor is None else floor
     seeds = list(range(seed, seed + episodes))
     chunks = [seeds[i : i + batch] for i in range(0, episodes, batch)]
-    bar = tqdm(total=len(conditions) * len(controllers) * len(backends) * episodes, desc="evaluating", unit="episode",
-               disable=not progress)
+    bar = tqdm(
+        total=len(conditions) * len(controllers) * len(backends) * episodes,
+        desc="evaluating",
+        unit="episode",
+        disable=not progress,
+    )
     rows = []
     for cond in conditions:
-        kw: dict = dict(pushes) if cond.startswith("pushes") else {}
+        kw: dict = {**(env_kwargs or {}), **(dict(pushes) if cond.startswith("pushes") else {})}
         for (name, spec), backend in itertools.product(controllers.items(), backends):
             parts = []
             for chunk in chunks:
@@ -300,24 +308,46 @@ def label(spec: str) -> str:
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--policy", nargs="+", default=DEFAULT_POLICIES,
-                    help="controllers: scripted, scripted:GAINS, zero, rsl_rl .pt or SB3 .zip checkpoints "
-                    "(default: scripted, zero and agents/pretrained/rsl_residual_e3m2.pt, rsl_scratch_smooth.pt)")
+    ap.add_argument(
+        "--policy",
+        nargs="+",
+        default=DEFAULT_POLICIES,
+        help="controllers: scripted, scripted:GAINS, zero, rsl_rl .pt or SB3 .zip checkpoints "
+        "(default: scripted, zero and agents/pretrained/rsl_residual_e3m2.pt, rsl_scratch_smooth.pt)",
+    )
     ap.add_argument("--episodes", type=int, default=200, help="episodes per controller and condition (default 200)")
     ap.add_argument("--seed", type=int, default=9000, help="seed of the first episode (default 9000, held out)")
     ap.add_argument("--conditions", nargs="+", choices=("commands", "pushes", "floor"), default=["commands"])
     ap.add_argument("--push-impulse", type=float, nargs=2, default=PUSHES["push_impulse"], metavar=("LO", "HI"))
     ap.add_argument("--push-interval", type=float, nargs=2, default=PUSHES["push_interval"], metavar=("LO", "HI"))
-    ap.add_argument("--push-levels", type=float, nargs="+", default=None,
-                    help="push-recovery table: the pushes condition at each of these impulses (N·s)")
+    ap.add_argument(
+        "--push-levels",
+        type=float,
+        nargs="+",
+        default=None,
+        help="push-recovery table: the pushes condition at each of these impulses (N·s)",
+    )
     for k, (lo, hi) in FLOOR.items():
         ap.add_argument(f"--floor-{k}", type=float, nargs=2, default=(lo, hi), metavar=("LO", "HI"))
     ap.add_argument("--seconds", type=float, default=20.0, help="episode length (default 20 s)")
     ap.add_argument("--batch", type=int, default=50, help="episodes played at once (default 50)")
-    ap.add_argument("--backend", nargs="+", choices=("ours", "mujoco"), default=["ours"],
-                    help="simulators, each plays every controller on the same seeds (default ours; "
-                    "mujoco needs pip install .[mujoco])")
+    ap.add_argument(
+        "--backend",
+        nargs="+",
+        choices=("ours", "mujoco"),
+        default=["ours"],
+        help="simulators, each plays every controller on the same seeds (default ours; "
+        "mujoco needs pip install .[mujoco])",
+    )
     ap.add_argument("--out", type=Path, default=Path("runs/eval_v1"), help="results folder (default runs/eval_v1)")
+    ap.add_argument(
+        "--set",
+        nargs="*",
+        default=[],
+        metavar="NAME=VALUE",
+        help="Rh1Walk-v1 settings for every controller, e.g. gait_timing.t_single=0.4 "
+        "gait_timing.min_t_single=0.4 (a checkpoint trained otherwise refuses them by name)",
+    )
 
 
 def run_from_args(args: argparse.Namespace) -> int:
@@ -326,19 +356,32 @@ def run_from_args(args: argparse.Namespace) -> int:
     controllers = {label(s): s for s in args.policy}
     backends = tuple(dict.fromkeys(args.backend))
     floor = {k: tuple(getattr(args, f"floor_{k}")) for k in FLOOR}
+    from agents.command_eval import parse_set
+
+    env_kwargs = parse_set(args.set)
     t0 = time.perf_counter()
     rows: list[Row] = []
+    run = partial(
+        evaluate,
+        controllers,
+        args.episodes,
+        args.seed,
+        floor=floor,
+        batch=args.batch,
+        seconds=args.seconds,
+        backends=backends,
+        env_kwargs=env_kwargs,
+    )
     if args.push_levels:
         for J in args.push_levels:
-            pushes = {"push_impulse": (J, J), "push_interval": tuple(args.push_interval)}
-            for r in evaluate(controllers, args.episodes, args.seed, ("pushes",), pushes, floor, args.batch,
-                              args.seconds, backends=backends):
+            for r in run(("pushes",), {"push_impulse": (J, J), "push_interval": tuple(args.push_interval)}):
                 r.condition = f"pushes {J:g} N·s"
                 rows.append(r)
     else:
-        pushes = {"push_impulse": tuple(args.push_impulse), "push_interval": tuple(args.push_interval)}
-        rows = evaluate(controllers, args.episodes, args.seed, tuple(args.conditions), pushes, floor, args.batch,
-                        args.seconds, backends=backends)
+        rows = run(
+            tuple(args.conditions),
+            {"push_impulse": tuple(args.push_impulse), "push_interval": tuple(args.push_interval)},
+        )
     with_sim = backends != ("ours",)
     print(HEADER_SIM if with_sim else HEADER)
     for r in rows:

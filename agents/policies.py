@@ -160,6 +160,7 @@ POLICY_ENV = (
     "capture_point_max",
     "step_action",
     "step_action_deadband",
+    "gait_timing",
 )
 
 

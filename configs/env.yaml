@@ -34,6 +34,9 @@ gait:                          # each reset draws a reference gait from these ra
   cache_size: 256              # reference gaits kept in memory (generating one takes ~0.3 s)
   cache_dir: null              # null: $RH1_WALK_CACHE or ~/.cache/rh1_walk; false: none. Gaits are kept
                                # there between runs, keyed by their parameters, the code and the robot
+  timing: {}                   # Rh1Walk-v1: t_single, t_double, min_t_single (s) over configs/gait.yaml's 0.7, 0.15,
+                               # 0.5, e.g. {t_single: 0.4, t_double: 0.15, min_t_single: 0.4}: a quicker rhythm
+                               # (docs/gait.md, "Step timing"); the velocity measure's window follows the stride
 commands:                      # Rh1Walk-v1: velocity commands (heading frame), drawn per robot from these ranges
   vx: [-0.1, 0.3]              # m/s forward (0.3 = 1.6 x the paper's 0.19; the planner shortens the step period)
   vy: [-0.1, 0.1]              # m/s to the left

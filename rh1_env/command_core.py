@@ -94,7 +94,13 @@ class CommandCore:
             self.sim.set_pd_gains(0.0, 0.0)
         else:
             self.sim.set_pd_gains(np.where(leg, cfg.kp_leg, cfg.kp_upper), np.where(leg, cfg.kd_leg, cfg.kd_upper))
-        self.params = p = GaitParams.from_yaml() if gait is None else gait
+        p = GaitParams.from_yaml() if gait is None else gait
+        if cfg.gait_timing:  # configs/gait.yaml's timing, overridden (GaitParams checks the result and names a field)
+            try:
+                p = p.replace(**cfg.gait_timing)
+            except ValueError as exc:
+                raise EnvConfigError(f"gait.timing {cfg.gait_timing}: {exc}") from exc
+        self.params = p
         self.control_dt = 1.0 / cfg.control_frequency
         self.n_sub = max(1, round(self.control_dt / self.sim.dt))
         self.ref_dt = p.dt
@@ -300,6 +306,12 @@ class CommandCore:
         self._tick += 1
         self.gen.advance(self.chunks)
         return diverged
+
+    def window(self, seconds: float | None = None) -> float:
+        """The window (s) of the velocity measure: ``seconds``, or by default one stride of this env's gait,
+        two steps of 2 (t_single + t_double) (1.7 s at ``configs/gait.yaml``'s timing), so that the window
+        holds whole strides and the sway from foot to foot averages out whatever the timing."""
+        return 2.0 * (self.params.t_single + self.params.t_double) if seconds is None else float(seconds)
 
     def _heading(self) -> tuple[Array, Array]:
         """cos ψ, sin ψ of each robot's pelvis heading ψ: the ZYX Euler yaw of its measured quaternion (x, y, z, w)."""

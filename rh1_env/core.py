@@ -50,6 +50,7 @@ REWARD_TERMS_V1 = (
 )
 COMMAND_AXES = ("vx", "vy", "wz")
 # the exp-kernel terms, with a σ each
+GAIT_TIMING = ("t_single", "t_double", "min_t_single")  # v1 gait.timing fields (GaitParams)
 SCALED_TERMS = ("zmp", "com", "joints", "feet", "velocity", "yaw_rate", "velocity_mean", "yaw_rate_mean")
 LOOKAHEAD = (0.0, 0.1, 0.2, 0.4)  # s: reference COG and ZMP now and ahead in the observation
 
@@ -137,8 +138,16 @@ class EnvConfig:
         }
     )
     reward_scales: dict = field(
-        default_factory=lambda: {"zmp": 0.05, "com": 0.05, "joints": 0.5, "feet": 0.05, "velocity": 0.25,
-                                 "yaw_rate": 0.3, "velocity_mean": 0.1, "yaw_rate_mean": 0.2}
+        default_factory=lambda: {
+            "zmp": 0.05,
+            "com": 0.05,
+            "joints": 0.5,
+            "feet": 0.05,
+            "velocity": 0.25,
+            "yaw_rate": 0.3,
+            "velocity_mean": 0.1,
+            "yaw_rate_mean": 0.2,
+        }
     )
     reward_window: float = 1.7  # s, the window of velocity_mean and yaw_rate_mean (about a stride)
     # Rh1Walk-v1: velocity commands (heading frame) drawn from these ranges, redrawn every command_interval s
@@ -152,6 +161,7 @@ class EnvConfig:
     capture_point_max: float = 0.15  # m, the largest step offset
     step_action: float = 0.0  # v1: m of step offset at a step action of ±1 (two more action numbers); 0: off
     step_action_deadband: float = 0.0  # v1: step actions of norm up to this move nothing (the rest rescaled)
+    gait_timing: dict = field(default_factory=dict)  # v1: t_single / t_double / min_t_single (s) over configs/gait.yaml
     min_pelvis_height: float = 0.45
     max_com_error: float = 0.0  # v1: end the episode when the COG strays this far (m) from the reference's; 0: off
     max_tilt: float = 0.8
@@ -182,6 +192,8 @@ class EnvConfig:
                     flat["gait_cache_size"] = val.pop("cache_size")
                 if "cache_dir" in val:
                     flat["gait_cache_dir"] = val.pop("cache_dir")
+                if "timing" in val:
+                    flat["gait_timing"] = val.pop("timing")
                 flat["gait_ranges"] = val
             elif key == "reward":
                 flat["reward_weights"] = val
@@ -308,6 +320,12 @@ class EnvConfig:
         out["capture_point_max"] = _num(c.capture_point_max, "capture_point.max", 0.0, 1.0)
         out["step_action"] = _num(c.step_action, "step_action", 0.0, 0.3)
         out["step_action_deadband"] = _num(c.step_action_deadband, "step_action_deadband", 0.0, 0.9)
+        if not isinstance(c.gait_timing, dict):
+            raise EnvConfigError(f"gait.timing must be a mapping of {list(GAIT_TIMING)}, got {c.gait_timing!r}")
+        for key in c.gait_timing:
+            if key not in GAIT_TIMING:
+                raise EnvConfigError(f"gait.timing.{key}: unknown field; fields: {', '.join(GAIT_TIMING)}")
+        out["gait_timing"] = {k: _num(v, f"gait.timing.{k}", 0.0, 10.0, strict=True) for k, v in c.gait_timing.items()}
         out["reward_window"] = _num(c.reward_window, "reward_window", 0.0, 100.0, strict=True)
         out["reference_init"] = _range(c.reference_init, "reference_init")
         if not 0.0 <= out["reference_init"][0] <= out["reference_init"][1] <= 20.0:
@@ -542,6 +560,11 @@ class WalkCore:
             raise EnvConfigError("capture_point.gain: Rh1Walk-v0 replays a precomputed gait; use Rh1Walk-v1")
         if config.step_action > 0.0 or config.step_action_deadband > 0.0:
             raise EnvConfigError("step_action: Rh1Walk-v0 replays a precomputed gait; use Rh1Walk-v1")
+        if config.gait_timing:
+            raise EnvConfigError(
+                "gait.timing: Rh1Walk-v0 replays gaits of configs/gait.yaml's timing; "
+                "use Rh1Walk-v1 (or edit that file)"
+            )
         self.mg = m.total_mass * float(np.linalg.norm(m.gravity))
         self._rows = np.arange(N)
         self._T = np.ones(N, dtype=np.int64)

@@ -10,7 +10,7 @@ import pytest
 import rh1_env  # noqa: F401
 from rh1_env.command_core import OBS_LAYOUT_V1, OBS_SIZE_V1
 from rh1_env.command_env import Rh1WalkV1VectorEnv
-from rh1_env.core import EnvConfigError
+from rh1_env.core import EnvConfig, EnvConfigError
 
 
 def test_registered_spaces_and_observation_table() -> None:
@@ -263,3 +263,43 @@ def test_capture_point_step_action_asks_for_what_capture_point_stepping_does(dea
     assert moved > 10  # the pushes moved steps
     with pytest.raises(EnvConfigError, match="step_action"):
         a_env.core.capture_point_step_action(1.0)
+
+
+def test_gait_timing_sets_the_reference_rhythm() -> None:
+    """gait.timing overrides configs/gait.yaml's t_single / t_double for v1: on a constant command the
+    reference foot is in the air t_single and lifts off every 2 (t_single + t_double) (closed form), the
+    default timing gives 0.7 s and 1.7 s, and the velocity measure's window is that stride."""
+    from rh1_env.gait.online import RING
+
+    for timing, air, stride in (({}, 0.7, 1.7), ({"t_single": 0.4, "t_double": 0.1, "min_t_single": 0.4}, 0.4, 1.0)):
+        env = Rh1WalkV1VectorEnv(1, gait_timing=timing)
+        env.reset(seed=0, options={"command": [0.15, 0.0, 0.0]})
+        core, c = env.core, []
+        for _ in range(400):
+            env.step(np.zeros((1, env.action_space.shape[1])))
+            c.append(core.gen.rings["contact"][0, core.sample_index()[0] % RING, 0])
+        c = np.array(c)
+        lift = np.flatnonzero((c[1:] < 0.5) & (c[:-1] >= 0.5)) + 1
+        land = np.flatnonzero((c[1:] >= 0.5) & (c[:-1] < 0.5)) + 1
+        assert len(lift) >= 3
+        np.testing.assert_allclose(np.diff(lift) * core.control_dt, stride, atol=1e-9)
+        np.testing.assert_allclose((land[-2:] - lift[-2:]) * core.control_dt, air, atol=1e-9)
+        assert core.window() == pytest.approx(stride) and core.window(2.0) == 2.0
+
+
+def test_gait_timing_bad_values_are_named() -> None:
+    for timing, field in (
+        ({"t_singel": 0.4}, "t_singel"),
+        ({"t_single": "fast"}, "t_single"),
+        ({"t_double": float("nan")}, "t_double"),
+        ({"t_single": -0.4}, "t_single"),
+        ({"t_single": 0.4}, "min_t_single"),  # below configs/gait.yaml's min_t_single 0.5
+        ({"t_single": 0.4013, "min_t_single": 0.4}, "t_single"),  # not a multiple of gait.dt
+    ):
+        with pytest.raises(ValueError, match=field):
+            Rh1WalkV1VectorEnv(1, gait_timing=timing)
+    with pytest.raises(EnvConfigError, match=r"gait\.timing"):
+        Rh1WalkV1VectorEnv(1, gait_timing=[0.4])
+    with pytest.raises(EnvConfigError, match=r"gait\.timing"):
+        gym.make("Rh1Walk-v0", gait_timing={"t_single": 0.6})
+    assert EnvConfig.from_yaml_and_kwargs({"gait": {"timing": {"t_single": 0.6}}}).gait_timing == {"t_single": 0.6}

@@ -82,3 +82,38 @@ def test_window_errors_on_closed_form_arcs() -> None:
         np.testing.assert_allclose(ev, 0.2)
     with pytest.raises(ValueError, match="measure"):
         window_errors(still, np.zeros(101), np.zeros((101, 3)), 100, W, dt, "mean")
+
+
+def test_set_gives_every_controller_the_settings_and_a_checkpoint_refuses_others(tmp_path) -> None:
+    """``rh1 eval --set``: the scripted controller on a 0.4 s single support plays what ``play`` with the same
+    keyword arguments plays (and not the default rhythm's episode); a checkpoint trained on the 0.4 s rhythm plays
+    on it without ``--set`` (its run config carries it) and refuses another rhythm by name."""
+    import json
+    from pathlib import Path
+
+    timing = {"t_single": 0.4, "t_double": 0.15, "min_t_single": 0.4}
+    args = ["eval", "--policy", "scripted", "--episodes", "1", "--seconds", "3", "--seed", "40", "--out", str(tmp_path)]
+    assert rh1([*args, "--set", *(f"gait_timing.{k}={v}" for k, v in timing.items())]) == 0
+    row = json.loads((tmp_path / "results.json").read_text())[0]
+    fast, slow = play("scripted", [40], seconds=3.0, gait_timing=timing), play("scripted", [40], seconds=3.0)
+    assert row["energy_per_m"] == pytest.approx(float(fast["energy"][0] / fast["path"][0]), rel=1e-12)
+    assert fast["energy"][0] != slow["energy"][0]
+    policy = str(Path(__file__).resolve().parents[1] / "agents" / "pretrained" / "rsl_residual_step_fast.pt")
+    assert rh1(["eval", "--policy", policy, "--episodes", "1", "--seconds", "1", "--out", str(tmp_path)]) == 0
+    with pytest.raises(ValueError, match="gait_timing"):
+        rh1(
+            [
+                "eval",
+                "--policy",
+                policy,
+                "--episodes",
+                "1",
+                "--seconds",
+                "1",
+                "--out",
+                str(tmp_path),
+                "--set",
+                "gait_timing.t_single=0.5",
+                "gait_timing.min_t_single=0.5",
+            ]
+        )

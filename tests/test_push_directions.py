@@ -74,3 +74,9 @@ def test_set_arguments_are_parsed_and_bad_ones_named() -> None:
         parse_set(["capture_point_gain=x"])
     with pytest.raises(SystemExit, match="NAME=VALUE"):
         parse_set(["push_impulse"])
+    assert parse_set(["gait_timing.t_single=0.4", "gait_timing.min_t_single=0.4", "step_action=0.1"]) == {
+        "gait_timing": {"t_single": 0.4, "min_t_single": 0.4},
+        "step_action": 0.1,
+    }
+    with pytest.raises(SystemExit, match=r"gait_timing\.FIELD"):
+        parse_set(["gait_timing.=0.4"])
