@@ -46,6 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
+from agents.command_eval import parse_set
 from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.gait.online import RING
 
@@ -356,8 +357,6 @@ def run_from_args(args: argparse.Namespace) -> int:
     controllers = {label(s): s for s in args.policy}
     backends = tuple(dict.fromkeys(args.backend))
     floor = {k: tuple(getattr(args, f"floor_{k}")) for k in FLOOR}
-    from agents.command_eval import parse_set
-
     env_kwargs = parse_set(args.set)
     t0 = time.perf_counter()
     rows: list[Row] = []

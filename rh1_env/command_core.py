@@ -309,9 +309,9 @@ class CommandCore:
 
     def window(self, seconds: float | None = None) -> float:
         """The window (s) of the velocity measure: ``seconds``, or by default one stride of this env's gait,
-        two steps of 2 (t_single + t_double) (1.7 s at ``configs/gait.yaml``'s timing), so that the window
+        two steps of ``GaitParams.step_period`` (1.7 s at ``configs/gait.yaml``'s timing), so that the window
         holds whole strides and the sway from foot to foot averages out whatever the timing."""
-        return 2.0 * (self.params.t_single + self.params.t_double) if seconds is None else float(seconds)
+        return 2.0 * self.params.step_period if seconds is None else float(seconds)
 
     def _heading(self) -> tuple[Array, Array]:
         """cos ψ, sin ψ of each robot's pelvis heading ψ: the ZYX Euler yaw of its measured quaternion (x, y, z, w)."""
