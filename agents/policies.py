@@ -194,7 +194,8 @@ class _CheckpointPolicy:
                 if key not in POLICY_ENV:
                     continue
                 have = getattr(cfg, key, None)
-                if have is not None and not _same(have, val):
+                same = _same_timing if key == "gait_timing" else _same
+                if have is not None and not same(have, val):
                     raise ValueError(
                         f"{path}: the policy was trained with {key} = {val!r}, the env has {have!r}; "
                         f"make the env with the run's env settings (policy_env_kwargs)"
@@ -221,6 +222,26 @@ class RllibPolicy(_CheckpointPolicy):
         from agents.train_rllib import RllibPolicy as _Actor
 
         super().__init__(_Actor(path), path, env)
+
+
+def _timing(t: dict) -> tuple[float, ...]:
+    """A ``gait_timing`` mapping resolved over ``configs/gait.yaml`` as Rh1Walk-v1 resolves it (the t_single,
+    t_double and min_t_single it plays)."""
+    from rh1_env.core import GAIT_TIMING
+    from rh1_env.gait import GaitParams
+
+    p = GaitParams.from_yaml()
+    p = p.replace(**dict(t)) if t else p
+    return tuple(float(getattr(p, k)) for k in GAIT_TIMING)
+
+
+def _same_timing(a, b) -> bool:
+    """The same rhythm, however it is written: {t_single: 0.4} is {t_single: 0.4, t_double: 0.15} at
+    configs/gait.yaml's t_double."""
+    try:
+        return _timing(a) == _timing(b)
+    except (TypeError, ValueError):
+        return a == b
 
 
 def _same(a, b) -> bool:

@@ -8,6 +8,7 @@ import pytest
 
 from agents.cli import main as rh1
 from agents.eval_v1 import play
+from rh1_env.gait import GaitParams
 
 
 def test_an_episode_gives_the_same_numbers_alone_and_in_a_batch() -> None:
@@ -117,3 +118,7 @@ def test_set_gives_every_controller_the_settings_and_a_checkpoint_refuses_others
                 "gait_timing.min_t_single=0.5",
             ]
         )
+    # the same rhythm written without t_double (configs/gait.yaml's 0.15 s, the run's) is the same rhythm
+    assert GaitParams.from_yaml().t_double == timing["t_double"]
+    same = ["--set", "gait_timing.t_single=0.4", "gait_timing.min_t_single=0.4"]
+    assert rh1(["eval", "--policy", policy, "--episodes", "1", "--seconds", "1", "--out", str(tmp_path), *same]) == 0
