@@ -225,13 +225,12 @@ class RllibPolicy(_CheckpointPolicy):
 
 
 def _timing(t: dict) -> tuple[float, ...]:
-    """A ``gait_timing`` mapping resolved over ``configs/gait.yaml`` as Rh1Walk-v1 resolves it (the t_single,
-    t_double and min_t_single it plays)."""
+    """A ``gait_timing`` mapping resolved over ``configs/gait.yaml`` as Rh1Walk-v1 resolves it
+    (:func:`rh1_env.command_core.timed_gait`): the t_single, t_double and min_t_single it plays."""
+    from rh1_env.command_core import timed_gait
     from rh1_env.core import GAIT_TIMING
-    from rh1_env.gait import GaitParams
 
-    p = GaitParams.from_yaml()
-    p = p.replace(**dict(t)) if t else p
+    p = timed_gait(dict(t))
     return tuple(float(getattr(p, k)) for k in GAIT_TIMING)
 
 

@@ -77,6 +77,19 @@ def observation_structure_v1() -> dict[str, slice]:
     return out
 
 
+def timed_gait(timing: dict, gait: GaitParams | None = None) -> GaitParams:
+    """The gait an env with ``gait_timing`` plays: ``gait`` (default ``configs/gait.yaml``'s) with the timing's
+    fields (t_single, t_double, min_t_single) over its own; ``GaitParams`` checks the result, and a bad field is
+    named in an ``EnvConfigError``."""
+    p = GaitParams.from_yaml() if gait is None else gait
+    if not timing:
+        return p
+    try:
+        return p.replace(**timing)
+    except ValueError as exc:
+        raise EnvConfigError(f"gait.timing {timing}: {exc}") from exc
+
+
 class CommandCore:
     """N robots, their online references and commands: reset, act, observe, reward, terminate."""
 
@@ -94,13 +107,7 @@ class CommandCore:
             self.sim.set_pd_gains(0.0, 0.0)
         else:
             self.sim.set_pd_gains(np.where(leg, cfg.kp_leg, cfg.kp_upper), np.where(leg, cfg.kd_leg, cfg.kd_upper))
-        p = GaitParams.from_yaml() if gait is None else gait
-        if cfg.gait_timing:  # configs/gait.yaml's timing, overridden (GaitParams checks the result and names a field)
-            try:
-                p = p.replace(**cfg.gait_timing)
-            except ValueError as exc:
-                raise EnvConfigError(f"gait.timing {cfg.gait_timing}: {exc}") from exc
-        self.params = p
+        self.params = p = timed_gait(cfg.gait_timing, gait)
         self.control_dt = 1.0 / cfg.control_frequency
         self.n_sub = max(1, round(self.control_dt / self.sim.dt))
         self.ref_dt = p.dt
@@ -489,4 +496,12 @@ class CommandCore:
         return out
 
 
-__all__ = ["LEAD", "OBS_LAYOUT_V1", "OBS_SIZE_V1", "CommandCore", "action_size", "observation_structure_v1"]
+__all__ = [
+    "LEAD",
+    "OBS_LAYOUT_V1",
+    "OBS_SIZE_V1",
+    "CommandCore",
+    "action_size",
+    "observation_structure_v1",
+    "timed_gait",
+]

@@ -49,8 +49,8 @@ REWARD_TERMS_V1 = (
     "contact_force",
 )
 COMMAND_AXES = ("vx", "vy", "wz")
-# the exp-kernel terms, with a σ each
 GAIT_TIMING = ("t_single", "t_double", "min_t_single")  # v1 gait.timing fields (GaitParams)
+# the exp-kernel terms, with a σ each
 SCALED_TERMS = ("zmp", "com", "joints", "feet", "velocity", "yaw_rate", "velocity_mean", "yaw_rate_mean")
 LOOKAHEAD = (0.0, 0.1, 0.2, 0.4)  # s: reference COG and ZMP now and ahead in the observation
 
