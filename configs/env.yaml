@@ -71,7 +71,8 @@ reward_scales:                 # σ of the tracking terms
   yaw_rate: 0.3                # rad/s (v1)
   velocity_mean: 0.1           # m/s (v1)
   yaw_rate_mean: 0.2           # rad/s (v1)
-reward_window: 1.7             # s: the window of velocity_mean and yaw_rate_mean (agents.eval_v1's, about a stride)
+reward_window: null            # s: the window of velocity_mean and yaw_rate_mean; null: one stride, agents.eval_v1's
+                               # window (2 step periods: 1.7 s at configs/gait.yaml's timing; follows gait.timing)
 disturbances:                  # horizontal pushes on the pelvis (evaluation, robust training)
   push_impulse: [0.0, 0.0]     # N·s, drawn per push; [0, 0]: no pushes
   push_interval: [2.0, 4.0]    # s between pushes (the first comes one draw after the reset)

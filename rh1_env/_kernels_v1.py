@@ -5,11 +5,12 @@ reference rings of :class:`rh1_env.gait.online.OnlineGait` at each robot's sampl
 observation rows (``rh1_env.command_core.OBS_LAYOUT_V1``), the weighted reward terms
 (``REWARD_TERMS_V1`` order) and the measured velocity (heading frame).
 
-The stride-mean terms compare the means over the last W control steps (``reward_window`` s, 1.7 by
-default: ``agents.eval_v1``'s window, about a stride) of the measured (vx, vy, ω_z) and of the command,
-kept as running sums over a ring of the last W values: they reward what the evaluation measures, the
-mean velocity over a stride, not the foot-to-foot sway within it. A window is updated once per control
-step (``steps[i]`` advanced), so evaluating again after an autoreset changes nothing.
+The stride-mean terms compare the means over the last W control steps (``reward_window`` s; by default
+one stride, ``agents.eval_v1``'s window: 1.7 s at ``configs/gait.yaml``'s timing) of the measured
+(vx, vy, ω_z) and of the command, kept as running sums over a ring of the last W values: they reward
+what the evaluation measures, the mean velocity over a stride, not the foot-to-foot sway within it. A
+window is updated once per control step (``steps[i]`` advanced), so evaluating again after an autoreset
+changes nothing.
 
 The contact-force term penalises each sole's vertical floor force (sampled at the control step) beyond
 ``CONTACT_FORCE_FREE`` = 1.5 body weights: the scripted walk's soles stay below 1.2 m g (1.17 at most over

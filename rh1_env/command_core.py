@@ -151,7 +151,8 @@ class CommandCore:
         self._cp_com = np.zeros((N, 2))  # the COG at the last control step (capture-point stepping)
         self._action = np.zeros((N, self.nj))  # the clipped action of this control step, and the one before
         self._prev_action = np.zeros((N, self.nj))
-        W = max(1, round(cfg.reward_window / self.control_dt))  # the stride-mean window (control steps)
+        # the stride-mean window (control steps): reward_window s, by default one stride of this gait
+        W = max(1, round(self.window(cfg.reward_window) / self.control_dt))
         self._ring = np.zeros((N, W, 6))  # its last W measured (vx, vy, ωz) and commands
         self._sums = np.zeros((N, 6))  # their running sums
         self._last_update = np.zeros(N, dtype=np.int64)  # the step at which a robot's window last moved

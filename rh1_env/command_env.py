@@ -56,7 +56,7 @@ v0's eight terms (``Rh1Walk-v0``'s table), tracking the online reference, plus
 |---|---|---|
 | velocity | 1.0 | exp(−‖v − v_cmd‖² / 0.25²), v the COG velocity over the step in the pelvis heading frame |
 | yaw_rate | 0.5 | exp(−(ω_z − ω_cmd)² / 0.3²), ω_z the pelvis yaw rate |
-| velocity_mean | 0 | exp(−‖v̄ − v̄_cmd‖² / 0.1²), means over the last ``reward_window`` (1.7 s, about a stride) |
+| velocity_mean | 0 | exp(−‖v̄ − v̄_cmd‖² / 0.1²), means over the last ``reward_window`` (default one stride: 1.7 s) |
 | yaw_rate_mean | 0 | exp(−(ω̄_z − ω̄_cmd)² / 0.2²), the same window |
 | action_rate | 0 | −mean over the joints of (a_t − a_{t−1})² (the clipped actions) |
 | joint_limits | 0 | −Σ of the joint angles beyond the URDF limits (rad) |
@@ -109,7 +109,8 @@ c + ċ/ω less the reference's; default gain 0, off), ``step_action`` (m; > 0: t
 last two the policy's own offset of the next step, ahead and to the left of its pelvis heading, × step_action,
 moved as capture-point stepping moves it and added to it; default 0, off), ``step_action_deadband`` (the step
 action's radial deadband, default 0) and ``reward_window`` (s, the window
-of the stride-mean rewards); the ``gait`` ranges of v0 are not used. ``render_mode="rerun"`` logs every step
+of the stride-mean rewards; default None: one stride of the gait, so it follows ``gait_timing``); the
+``gait`` ranges of v0 are not used. ``render_mode="rerun"`` logs every step
 (the command and the measured velocity in ``plots/velocity``).
 
 ## Version history
@@ -120,7 +121,8 @@ of the stride-mean rewards); the ``gait`` ranges of v0 are not used. ``render_mo
   ``reference_init``, ``capture_point``, ``step_action`` and
   ``step_action_deadband`` were added with defaults that change nothing; so were the
   reward terms velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip and contact_force (weight 0),
-  ``reward_window`` and ``max_com_error`` (0).
+  ``reward_window`` and ``max_com_error`` (0). ``reward_window``'s default went from 1.7 s to one stride
+  of the gait, the same 1.7 s at the default timing.
 * v0: one precomputed 8-step gait per episode (``rh1_env.walk_env``).
 """
 

@@ -149,7 +149,9 @@ class EnvConfig:
             "yaw_rate_mean": 0.2,
         }
     )
-    reward_window: float = 1.7  # s, the window of velocity_mean and yaw_rate_mean (about a stride)
+    # s, the window of velocity_mean and yaw_rate_mean; None: one stride of the env's gait (two step periods,
+    # CommandCore.window: 1.7 s at configs/gait.yaml's timing, 1.1 s at gait_timing {t_single: 0.4, t_double: 0.15})
+    reward_window: float | None = None
     # Rh1Walk-v1: velocity commands (heading frame) drawn from these ranges, redrawn every command_interval s
     command_ranges: dict = field(default_factory=lambda: {"vx": (-0.1, 0.3), "vy": (-0.1, 0.1), "wz": (-0.4, 0.4)})
     command_zero_probability: float = 0.1
@@ -326,7 +328,8 @@ class EnvConfig:
             if key not in GAIT_TIMING:
                 raise EnvConfigError(f"gait.timing.{key}: unknown field; fields: {', '.join(GAIT_TIMING)}")
         out["gait_timing"] = {k: _num(v, f"gait.timing.{k}", 0.0, 10.0, strict=True) for k, v in c.gait_timing.items()}
-        out["reward_window"] = _num(c.reward_window, "reward_window", 0.0, 100.0, strict=True)
+        if c.reward_window is not None:
+            out["reward_window"] = _num(c.reward_window, "reward_window", 0.0, 100.0, strict=True)
         out["reference_init"] = _range(c.reference_init, "reference_init")
         if not 0.0 <= out["reference_init"][0] <= out["reference_init"][1] <= 20.0:
             raise EnvConfigError(f"reference_init must be a range within [0, 20] s, got {list(c.reference_init)}")

@@ -16,18 +16,20 @@ SCALES = {"velocity_mean": 0.1, "yaw_rate_mean": 0.2}
 LEG_PITCH = ("hip_pitch", "knee_pitch", "ankle_pitch")
 
 
-def _rollout(steps: int, window: float = 0.4, actions=None):
+def _rollout(steps: int, window: float | None = 0.4, actions=None, **kwargs):
     """Two robots given a command, standing in pose mode under small random actions, the elbows driven
-    0.5 rad into their stops; per step: info, the clipped actions, q, the measurements, the reward."""
+    0.5 rad into their stops; per step: info, the clipped actions, q, the measurements, the reward.
+    ``window`` None leaves ``reward_window`` at its default."""
     env = Rh1WalkV1VectorEnv(
         2,
         parallel=False,
         reward_weights=WEIGHTS,
         reward_scales=SCALES,
-        reward_window=window,
         action_mode="pose",
         residual_scale=0.5,
         feedforward=False,
+        **({} if window is None else {"reward_window": window}),
+        **kwargs,
     )
     env.reset(seed=[3, 4], options={"command": [0.2, 0.05, 0.3]})
     rng = np.random.default_rng(0)
@@ -41,18 +43,36 @@ def _rollout(steps: int, window: float = 0.4, actions=None):
     return env, out
 
 
-def test_stride_means_are_the_window_means_of_velocity_and_command() -> None:
-    env, out = _rollout(40, window=0.4)  # W = 20 control steps
-    W = 20
+def _check_window_means(out, W: int, ts) -> None:
     v = np.array([o[0]["velocity"] for o in out])  # (T, N, 3)
     c = np.array([o[0]["command"] for o in out])
-    for t in (5, 19, 20, 33, 39):
+    for t in ts:
         lo = max(0, t + 1 - W)
         dv = v[lo : t + 1].mean(0) - c[lo : t + 1].mean(0)
         want_v = 2.0 * np.exp(-(dv[:, 0] ** 2 + dv[:, 1] ** 2) / 0.1**2)
         want_w = 1.0 * np.exp(-(dv[:, 2] ** 2) / 0.2**2)
         np.testing.assert_allclose(out[t][0]["reward_velocity_mean"], want_v, rtol=1e-9, atol=1e-12)
         np.testing.assert_allclose(out[t][0]["reward_yaw_rate_mean"], want_w, rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "timing, W",
+    [
+        ({}, 85),  # configs/gait.yaml: a stride of 2 (0.7 + 0.15) s = 1.7 s = 85 control steps of 20 ms
+        ({"t_single": 0.4, "t_double": 0.15, "min_t_single": 0.4}, 55),  # 2 (0.4 + 0.15) s = 1.1 s
+    ],
+)
+def test_stride_means_default_to_one_stride_of_the_gait_timing(timing, W) -> None:
+    """Without ``reward_window`` the stride-mean terms average over one stride of the env's rhythm, the
+    window the evaluation measures velocity on, at the default timing and at a quicker one."""
+    _, out = _rollout(W + 12, window=None, gait_timing=timing)
+    _check_window_means(out, W, (10, W - 1, W, W + 11))
+
+
+def test_stride_means_are_the_window_means_of_velocity_and_command() -> None:
+    env, out = _rollout(40, window=0.4)  # W = 20 control steps
+    W = 20
+    _check_window_means(out, W, (5, 19, 20, 33, 39))
     # a second evaluation of the same step (the SameStep autoreset does one) leaves the window as it was
     before = out[-1][0]["reward_velocity_mean"]
     _, _, _, _, info = env.core.evaluate()
