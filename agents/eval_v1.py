@@ -142,6 +142,12 @@ def window_errors(
     return ends, ev, ew
 
 
+def _episode_mean(x: np.ndarray) -> float:
+    """The mean over the episodes that completed a velocity window; NaN (printed as such) where none did."""
+    x = x[np.isfinite(x)]
+    return float(x.mean()) if len(x) else float("nan")
+
+
 def play(
     spec: str,
     seeds: list[int],
@@ -290,14 +296,14 @@ def evaluate(
                     seeds=f"{seed}–{seed + episodes - 1}",
                     episodes=episodes,
                     falls=int(r["fell"].sum()),
-                    velocity_error=float(np.nanmean(r["velocity_error"])),
-                    yaw_rate_error=float(np.nanmean(r["yaw_rate_error"])),
+                    velocity_error=_episode_mean(r["velocity_error"]),
+                    yaw_rate_error=_episode_mean(r["yaw_rate_error"]),
                     zmp_in_support=float(r["zin"].sum() / max(r["zn"].sum(), 1)),
                     zmp_rms=float(np.sqrt(r["ez"].sum() / max(r["ne"].sum(), 1))),
                     com_rms=float(np.sqrt(r["ec"].sum() / max(r["ne"].sum(), 1))),
                     energy_per_m=float(r["energy"].sum() / max(r["path"].sum(), 1e-9)),
                     simulator=backend,
-                    velocity_error_chord=float(np.nanmean(r["velocity_error_chord"])),
+                    velocity_error_chord=_episode_mean(r["velocity_error_chord"]),
                 )
             )
     bar.close()
