@@ -10,6 +10,9 @@
 #   mkdir -p runs/rsl_scratch_quarter_smooth && cp runs/rsl_scratch_quarter/curve.csv runs/rsl_scratch_quarter_smooth/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_mixed.yaml --name rsl_scratch_quarter_smooth \
 #     --resume runs/rsl_scratch_quarter/final_model.pt
+# Stage 1 as run (2026-12-20, alone on the cores): 49.0 min, 5.7M steps at 1,952 steps/s, not the 3,220 of a walking
+# batch (falling robots are slow on MuJoCo); over its last 200 iterations 0.68 of the ended training episodes fell
+# (rsl_scratch.pt at 49 min on ours alone, 22.5M steps: 0.16). Stage 2 was started and is to be resumed.
 seed: 0
 n_envs: 64                     # robots in the native batched env
 max_iterations: 50000
