@@ -85,15 +85,15 @@ def run(
     return CommandMetrics(
         episodes,
         int(r["fell"].sum()),
-        _mean(r["velocity_error"]),
-        _mean(r["yaw_rate_error"]),
+        episode_mean(r["velocity_error"]),
+        episode_mean(r["yaw_rate_error"]),
         float(r["zin"].sum() / max(r["zn"].sum(), 1)),
         float(np.mean(r["walking_s"])),
-        _mean(r["velocity_error_chord"]),
+        episode_mean(r["velocity_error_chord"]),
     )
 
 
-def _mean(x: np.ndarray) -> float:
+def episode_mean(x: np.ndarray) -> float:
     """The mean over the episodes with walking time (NaN where none has)."""
     return float(np.nanmean(x)) if np.isfinite(x).any() else float("nan")
 

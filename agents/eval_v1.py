@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.command_eval import parse_set
+from agents.command_eval import episode_mean, parse_set
 from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.gait.online import RING
 
@@ -140,12 +140,6 @@ def window_errors(
         ev.append(float(np.linalg.norm(vbar - c[:, :2].mean(axis=0))))
         ew.append(abs((yaw[t] - yaw[t - W]) / (W * dt) - c[:, 2].mean()))
     return ends, ev, ew
-
-
-def _episode_mean(x: np.ndarray) -> float:
-    """The mean over the episodes that completed a velocity window; NaN (printed as such) where none did."""
-    x = x[np.isfinite(x)]
-    return float(x.mean()) if len(x) else float("nan")
 
 
 def play(
@@ -296,14 +290,14 @@ def evaluate(
                     seeds=f"{seed}–{seed + episodes - 1}",
                     episodes=episodes,
                     falls=int(r["fell"].sum()),
-                    velocity_error=_episode_mean(r["velocity_error"]),
-                    yaw_rate_error=_episode_mean(r["yaw_rate_error"]),
+                    velocity_error=episode_mean(r["velocity_error"]),
+                    yaw_rate_error=episode_mean(r["yaw_rate_error"]),
                     zmp_in_support=float(r["zin"].sum() / max(r["zn"].sum(), 1)),
                     zmp_rms=float(np.sqrt(r["ez"].sum() / max(r["ne"].sum(), 1))),
                     com_rms=float(np.sqrt(r["ec"].sum() / max(r["ne"].sum(), 1))),
                     energy_per_m=float(r["energy"].sum() / max(r["path"].sum(), 1e-9)),
                     simulator=backend,
-                    velocity_error_chord=_episode_mean(r["velocity_error_chord"]),
+                    velocity_error_chord=episode_mean(r["velocity_error_chord"]),
                 )
             )
     bar.close()
