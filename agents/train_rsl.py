@@ -26,7 +26,8 @@ Everything goes to ``runs/<name>/`` (default ``rsl_<config name>``): ``config.ya
 checkpoints ``model_<it>.pt`` and TensorBoard logs, rsl_rl's console log in ``rsl_rl.log``, and
 ``curve.csv``: per iteration the wall-clock time, env steps, mean episode return and length, and the
 share of ended episodes that fell.
-``--resume`` continues a checkpoint (model, optimiser, iteration, normaliser); ``curve.csv`` goes on.
+``--resume`` continues a checkpoint (model, optimiser, iteration, normaliser); ``curve.csv`` goes on from
+the checkpoint's iteration (rows past it, learnt after that checkpoint was saved, are dropped first).
 """
 
 from __future__ import annotations
@@ -332,11 +333,22 @@ class Curve:
         return row
 
 
-def _last_curve(path: Path) -> tuple[float, int]:
+def _resume_curve(path: Path, iteration: int | None) -> tuple[float, int]:
+    """Keep ``curve.csv``'s rows up to the resumed checkpoint's ``iteration`` and drop the later ones (they were
+    learnt after that checkpoint was saved, and are lost with the run that wrote them); return the wall time
+    and env steps of the last row kept, from which the resumed run counts on."""
     if not path.exists():
         return 0.0, 0
-    with open(path) as fh:
+    with open(path, newline="") as fh:
         rows = list(csv.DictReader(fh))
+    if iteration is not None:
+        kept = [r for r in rows if int(r["iteration"]) <= iteration]
+        if len(kept) < len(rows):
+            with open(path, "w", newline="") as fh:
+                w = csv.DictWriter(fh, CURVE_FIELDS)
+                w.writeheader()
+                w.writerows(kept)
+        rows = kept
     return (float(rows[-1]["wall_s"]), int(rows[-1]["env_steps"])) if rows else (0.0, 0)
 
 
@@ -377,7 +389,9 @@ def train(
         runner = OnPolicyRunner(env, _train_cfg(cfg), log_dir=str(run), device="cpu")
         if resume is not None:
             runner.load(str(resume))
-    wall0, steps0 = _last_curve(run / "curve.csv") if resume is not None else (0.0, 0)
+    wall0, steps0 = (0.0, 0)
+    if resume is not None:
+        wall0, steps0 = _resume_curve(run / "curve.csv", runner.current_learning_iteration)
     if resume is None and (run / "curve.csv").exists():
         (run / "curve.csv").unlink()
     curve = Curve(run / "curve.csv", wall0, steps0)

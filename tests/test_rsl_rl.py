@@ -81,6 +81,15 @@ def test_a_few_iterations_checkpoint_resume_and_the_policy_acts(tmp_path) -> Non
     rows = list(csv.DictReader(open(run / "curve.csv")))
     assert [int(r["iteration"]) for r in rows] == [0, 1, 2, 3]
     assert float(rows[2]["wall_s"]) > float(rows[1]["wall_s"])
+    # resume the earlier checkpoint again: the rows learnt after it (iterations 2-3 of the first resume) are
+    # dropped, not left in front of the new 2-3; wall time and env steps count on from iteration 1's row
+    train(dict(TINY), name="tiny", out=tmp_path, resume=run / "model_1.pt", progress=False)
+    again_rows = list(csv.DictReader(open(run / "curve.csv")))
+    assert [int(r["iteration"]) for r in again_rows] == [0, 1, 2, 3]
+    assert again_rows[:2] == rows[:2]
+    per_iter = TINY["runner"]["num_steps_per_env"] * TINY["n_envs"]
+    assert int(again_rows[2]["env_steps"]) == int(rows[1]["env_steps"]) + per_iter
+    assert float(rows[1]["wall_s"]) < float(again_rows[2]["wall_s"])
     pol = RslRlPolicy(run / "final_model.pt")
     a = pol(np.zeros((5, 105)))
     assert a.shape == (5, 21) and np.all(np.isfinite(a))
