@@ -10,6 +10,9 @@ critic. The YAML has three parts (``configs/rsl_rl/*.yaml`` document every field
 - run fields: ``seed``, ``n_envs``, ``max_iterations``, ``max_episode_length``, ``torch_threads``,
   ``init_at_random_ep_len``, ``mujoco_envs`` (the last this many of the ``n_envs`` robots simulated by MuJoCo,
   the others by ours: one policy trained on a mixed batch, :func:`rh1_env.rsl_rl_env.make_mixed`; default 0),
+  ``sim_groups`` (instead: the batch as groups ``{robots, backend, sim}``, each with its own simulator and
+  ``configs/sim.yaml`` settings, :func:`rh1_env.rsl_rl_env.make_groups`: domain randomisation of the contact;
+  the robots add up to ``n_envs``; default none),
   ``teacher`` (optional, residual actions only: the actor is first trained by DAgger with rsl_rl's
   ``DistillationRunner``, the scripted controller as the teacher, :mod:`agents.teacher`, for ``minutes`` or
   ``iterations`` of the run's budget; then PPO goes on from it, its actor held for ``critic_warmup``
@@ -54,6 +57,7 @@ RUN_KEYS = {
     "torch_threads",
     "init_at_random_ep_len",
     "mujoco_envs",
+    "sim_groups",
     "teacher",
 }
 TEACHER_KEYS = {
@@ -99,6 +103,7 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         "init_at_random_ep_len": True,
         "max_minutes": None,
         "mujoco_envs": 0,
+        "sim_groups": None,
         "teacher": None,
         **cfg,
     }
@@ -141,6 +146,16 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         EnvConfig.from_yaml_and_kwargs(**_env_kwargs(out["env"]))
     except ValueError as e:
         raise ValueError(f"{where}: env: {e}") from e
+    if out["sim_groups"] is not None:
+        if k:
+            raise ValueError(f"{where}: sim_groups and mujoco_envs exclude each other (a group names its backend)")
+        if "backend" in out["env"]:
+            raise ValueError(f"{where}: env.backend and sim_groups exclude each other (a group names its backend)")
+        from rh1_env.rsl_rl_env import check_groups
+
+        out["sim_groups"] = check_groups(
+            out["sim_groups"], out["env"].get("sim_config"), out["n_envs"], f"{where}: sim_groups"
+        )
     out["teacher"] = _check_teacher(out["teacher"], where, out)
     return out
 
@@ -242,10 +257,20 @@ def _env_kwargs(env: dict) -> dict:
 
 
 def make_env(cfg: dict, n_envs: int | None = None, seed: int | None = None):
-    """The run's rsl_rl ``VecEnv``: ``n_envs`` robots, the last ``mujoco_envs`` on MuJoCo (a mixed batch)."""
-    from rh1_env.rsl_rl_env import RslRlVecEnv, make_mixed
+    """The run's rsl_rl ``VecEnv``: ``n_envs`` robots, the last ``mujoco_envs`` on MuJoCo (a mixed batch), or
+    the ``sim_groups`` (each group its own simulator settings)."""
+    from rh1_env.rsl_rl_env import RslRlVecEnv, make_groups, make_mixed
 
     n = int(cfg["n_envs"] if n_envs is None else n_envs)
+    if cfg.get("sim_groups"):
+        if n != int(cfg["n_envs"]):
+            raise ValueError(f"n_envs: a run with sim_groups has its groups' {cfg['n_envs']} robots, not {n}")
+        return make_groups(
+            cfg["sim_groups"],
+            seed=int(cfg["seed"] if seed is None else seed),
+            max_episode_length=int(cfg["max_episode_length"]),
+            **_env_kwargs(cfg["env"]),
+        )
     if cfg.get("mujoco_envs", 0):
         return make_mixed(
             n,

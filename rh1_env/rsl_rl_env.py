@@ -21,6 +21,8 @@ count.
 
 :func:`make_mixed` makes a mixed batch, some robots on our simulator and the others on MuJoCo, as one
 ``VecEnv`` (:class:`ConcatVecEnv`): each robot has the numbers it has in a batch of its own simulator (tested).
+:func:`make_groups` makes a batch of groups, each with its own simulator settings (domain randomisation of the
+contact: floor, friction, joint stops, time step).
 """
 
 from __future__ import annotations
@@ -221,4 +223,109 @@ def make_mixed(
     return parts[0] if len(parts) == 1 else ConcatVecEnv(parts)
 
 
-__all__ = ["PRIVILEGED", "PRIVILEGED_SIZE", "ConcatVecEnv", "RslRlVecEnv", "make_mixed"]
+def _merged(base: dict, over: dict) -> dict:
+    """``base`` with ``over``'s fields on top, section by section (a nested mapping merges, a value replaces)."""
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = _merged(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def group_sim_config(base: Any, sim: dict | None, where: str = "sim") -> dict:
+    """The simulator settings of one group of :func:`make_groups`: ``sim`` (``configs/sim.yaml``'s sections,
+    only the fields that change: ``{floor: {stiffness: 5.0e+4}, simulation: {dt: 5.0e-4}}``) over ``base``
+    (the env's ``sim_config``: a path, a dict or None for ``configs/sim.yaml``), checked by
+    :meth:`dynamics.SimConfig.load`; a wrong field raises an error that names ``where``."""
+    from dynamics.contact import SIM_YAML, ConfigError, load_yaml
+    from dynamics.simulator import SimConfig
+
+    if sim is not None and not isinstance(sim, dict):
+        raise ValueError(f"{where} must be a mapping of configs/sim.yaml sections or null, got {sim!r}")
+    if isinstance(base, dict):
+        root = base
+    else:
+        root = load_yaml(SIM_YAML if base is None else base)
+    merged = _merged(root, sim or {})
+    try:
+        SimConfig.load(merged)
+    except (ConfigError, ValueError) as e:
+        raise ValueError(f"{where}: {e}") from e
+    return merged
+
+
+def check_groups(groups: Any, base: Any = None, num_envs: int | None = None, where: str = "groups") -> list[dict]:
+    """:func:`make_groups`' ``groups``, checked (a wrong field raises an error that names it, with the group's
+    index), defaults filled in (``backend: ours``, ``sim: {}``); ``num_envs``, when given, must be the sum of
+    the groups' robots. ``base`` is the env's ``sim_config`` that each group's ``sim`` is merged over."""
+    if not isinstance(groups, (list, tuple)) or not groups:
+        raise ValueError(f"{where} must be a non-empty list of mappings (robots, backend, sim), got {groups!r}")
+    out = []
+    for g, group in enumerate(groups):
+        at = f"{where}[{g}]"
+        if not isinstance(group, dict):
+            raise ValueError(f"{at} must be a mapping with robots, backend and sim, got {group!r}")
+        unknown = set(group) - {"robots", "backend", "sim"}
+        if unknown:
+            raise ValueError(f"{at}: unknown field(s) {sorted(unknown)}; known: backend, robots, sim")
+        n = group.get("robots")
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise ValueError(f"{at}.robots must be a positive integer, got {n!r}")
+        backend = group.get("backend", "ours")
+        if backend not in ("ours", "mujoco"):
+            raise ValueError(f"{at}.backend must be 'ours' or 'mujoco', got {backend!r}")
+        sim = group.get("sim") or {}
+        group_sim_config(base, sim, f"{at}.sim")
+        out.append({"robots": n, "backend": backend, "sim": sim})
+    total = sum(g["robots"] for g in out)
+    if num_envs is not None and total != num_envs:
+        raise ValueError(f"{where}: the groups' robots add up to {total}, but the batch has {num_envs} (n_envs)")
+    return out
+
+
+def make_groups(
+    groups: list[dict],
+    seed: int = 0,
+    max_episode_length: int = MAX_EPISODE_STEPS_V1,
+    **env_kwargs: Any,
+) -> VecEnv:
+    """A batch made of groups of robots, each group with its own simulator and simulator settings, as one
+    rsl_rl ``VecEnv`` (:class:`ConcatVecEnv`, robots in group order): domain randomisation of the contact
+    (floor stiffness, damping, friction, the tangential spring, the joint stops, the time step), fixed per
+    robot for the run as legged_gym draws its friction per env at creation, and mixed batches.
+
+    Each group is ``{"robots": n, "backend": "ours" | "mujoco" (default ours), "sim": {...}}``, ``sim`` the
+    ``configs/sim.yaml`` fields that change (:func:`group_sim_config`, merged over ``env_kwargs``'
+    ``sim_config``; :func:`check_groups`). Robot i has the seed it would have at index i of one batch;
+    ``env_kwargs`` go to every group and must not name a ``backend``."""
+    parallel = bool(env_kwargs.pop("parallel", True))
+    if "backend" in env_kwargs:
+        raise ValueError("make_groups: each group names its backend; do not pass backend")
+    base = env_kwargs.pop("sim_config", None)
+    parts, offset = [], 0
+    for g, group in enumerate(check_groups(groups, base)):
+        n = group["robots"]
+        parts.append(
+            RslRlVecEnv(
+                n,
+                seed=seed + offset,
+                max_episode_length=max_episode_length,
+                backend=group["backend"],
+                sim_config=group_sim_config(base, group["sim"], f"groups[{g}].sim"),
+                parallel=parallel and n > 1,
+                **env_kwargs,
+            )
+        )
+        offset += n
+    return parts[0] if len(parts) == 1 else ConcatVecEnv(parts)
+
+
+__all__ = [
+    "PRIVILEGED",
+    "PRIVILEGED_SIZE",
+    "ConcatVecEnv",
+    "RslRlVecEnv",
+    "check_groups",
+    "group_sim_config",
+    "make_groups",
+    "make_mixed",
+]

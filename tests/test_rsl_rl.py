@@ -14,7 +14,7 @@ pytest.importorskip("rsl_rl")
 
 from agents.train_rsl import RslRlPolicy, load_config, train
 from rh1_env.command_env import Rh1WalkV1VectorEnv
-from rh1_env.rsl_rl_env import PRIVILEGED_SIZE, ConcatVecEnv, RslRlVecEnv, make_mixed
+from rh1_env.rsl_rl_env import PRIVILEGED_SIZE, ConcatVecEnv, RslRlVecEnv, group_sim_config, make_groups, make_mixed
 
 TINY = {
     "seed": 3,
@@ -178,10 +178,65 @@ def test_rh1_train_runs_a_mixed_batch(tmp_path) -> None:
     assert (run / "final_model.pt").exists()
 
 
+def test_sim_groups_give_each_robot_the_numbers_of_a_plain_batch_with_its_settings(tmp_path) -> None:
+    """make_groups: robots 0-1 on a soft, slippery floor, robot 2 at a 0.5 ms time step with stiffer joint
+    stops. Against plain batches of 3 built with each group's settings (same seed, same actions): each robot
+    has, bit for bit, the observations, rewards and dones of the same robot there; the settings reach the
+    simulators, and the defaults stay where a group does not change them."""
+    groups = [
+        {"robots": 2, "sim": {"floor": {"stiffness": 5.0e4, "friction": 0.5}}},
+        {"robots": 1, "sim": {"simulation": {"dt": 5.0e-4, "limit_frequency": 200.0}}},
+    ]
+    env = make_groups(groups, seed=8, max_episode_length=30)
+    assert isinstance(env, ConcatVecEnv) and env.num_envs == 3
+    soft, fine = (e.core.sim for e in env.envs)
+    assert (soft.floor.stiffness, soft.floor.friction, soft.floor.damping, soft.dt) == (5.0e4, 0.5, 100.0, 1e-3)
+    assert (fine.floor.stiffness, fine.dt, fine.config.limit_frequency) == (1.0e5, 5e-4, 200.0)
+    assert env.envs[1].core.n_sub == 40  # 20 ms of control at 0.5 ms
+    plain = [RslRlVecEnv(3, seed=8, max_episode_length=30, sim_config=group_sim_config(None, g["sim"])) for g in groups]
+    rows = [slice(0, 2), slice(2, 3)]
+
+    def cat(parts) -> torch.Tensor:
+        return torch.cat([p[r] for p, r in zip(parts, rows, strict=True)])
+
+    assert torch.equal(env.get_observations()["critic"], cat([p.get_observations()["critic"] for p in plain]))
+    rng = np.random.default_rng(5)
+    for _ in range(8):
+        a = torch.as_tensor(rng.uniform(-0.3, 0.3, (3, 21)), dtype=torch.float32)
+        obs, rew, done, _ = env.step(a)
+        outs = [p.step(a) for p in plain]
+        assert torch.equal(obs["critic"], cat([o[0]["critic"] for o in outs]))
+        assert torch.equal(rew, cat([o[1] for o in outs])) and torch.equal(done, cat([o[2] for o in outs]))
+    assert not torch.equal(outs[0][0]["critic"], outs[1][0]["critic"])  # the settings change the physics
+    assert isinstance(make_groups([{"robots": 2}]), RslRlVecEnv)  # one group: no wrapper
+    with pytest.raises(ValueError, match=r"groups\[1\]\.sim: floor: unknown field"):
+        make_groups([{"robots": 1}, {"robots": 1, "sim": {"floor": {"stifness": 1.0}}}])
+    with pytest.raises(ValueError, match=r"groups\[0\]\.robots must be a positive integer"):
+        make_groups([{"robots": 0}])
+    with pytest.raises(ValueError, match="do not pass backend"):
+        make_groups([{"robots": 1}], backend="mujoco")
+    # through a run's YAML: rsl_rl's runner trains on the groups, and config.yaml records them
+    run = train(
+        {**TINY, "sim_groups": [groups[0], {"robots": 2, "sim": groups[1]["sim"]}]},
+        name="dr",
+        out=tmp_path,
+        progress=False,
+    )
+    assert [int(r["iteration"]) for r in csv.DictReader(open(run / "curve.csv"))] == [0, 1]
+    saved = yaml.safe_load(open(run / "config.yaml"))["sim_groups"]
+    assert [g["robots"] for g in saved] == [2, 2] and saved[1]["sim"]["simulation"]["dt"] == 5.0e-4
+
+
 @pytest.mark.parametrize(
     ("change", "match"),
     [
         ({"n_envz": 4}, "unknown field"),
+        ({"sim_groups": [{"robots": 3}]}, r"sim_groups: the groups' robots add up to 3, but the batch has 4"),
+        ({"sim_groups": [{"robots": 4, "floor": {}}]}, r"sim_groups\[0\]: unknown field"),
+        ({"sim_groups": [{"robots": 4, "backend": "bullet"}]}, r"sim_groups\[0\]\.backend must be"),
+        ({"sim_groups": [{"robots": 4, "sim": {"simulation": {"dt": -1.0}}}]}, r"sim_groups\[0\]\.sim: simulation\.dt"),
+        ({"sim_groups": [{"robots": 4}], "mujoco_envs": 1}, "sim_groups and mujoco_envs exclude each other"),
+        ({"sim_groups": {"robots": 4}}, "sim_groups must be a non-empty list"),
         ({"mujoco_envs": 5}, "mujoco_envs must be an integer in"),
         ({"mujoco_envs": 1, "env": {**TINY["env"], "backend": "mujoco"}}, "exclude each other"),
         ({"n_envs": 0}, "n_envs must be a positive integer"),
