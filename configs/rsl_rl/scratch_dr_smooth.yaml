@@ -1,5 +1,5 @@
 # Stage 2 of the from-scratch run on randomised contact (scratch_dr.yaml, issue 15): configs/rsl_rl/scratch_smooth.yaml's
-# rewards and update settings for the remaining 71 minutes of the 2-hour budget, on scratch_dr.yaml's 8 contact
+# rewards and update settings for the remaining 71 minutes of the 2-hour budget, on scratch_dr.yaml's 4 contact
 # groups. The same stage on the default contact alone is rsl_scratch_smooth.pt (0 / 200 falls on ours, 200 / 200
 # on MuJoCo).
 #   mkdir -p runs/rsl_scratch_dr_smooth && cp runs/rsl_scratch_dr/curve.csv runs/rsl_scratch_dr_smooth/
@@ -11,21 +11,14 @@ max_minutes: 71
 max_episode_length: 1000
 torch_threads: 2
 init_at_random_ep_len: true    # only used on a fresh start (not on --resume)
-sim_groups:                    # 8 groups of 8 robots on ours, each its own contact (configs/sim.yaml fields that change)
-  - {robots: 8}                                                    # the default floor, 1 ms
-  - {robots: 8, sim: {floor: {stiffness: 5.0e+4, damping: 50.0, friction: 0.6, tangential_stiffness: 3.0e+4},
-                      simulation: {limit_frequency: 70.0}}}
-  - {robots: 8, sim: {floor: {stiffness: 2.0e+5, damping: 200.0, friction: 1.0, tangential_stiffness: 3.0e+5},
-                      simulation: {limit_frequency: 150.0}}}
-  - {robots: 8, sim: {floor: {stiffness: 7.0e+4, damping: 150.0, friction: 0.5, tangential_stiffness: 1.0e+4},
-                      simulation: {dt: 5.0e-4}}}
-  - {robots: 8, sim: {floor: {stiffness: 1.5e+5, damping: 70.0, friction: 0.9, tangential_stiffness: 1.0e+6,
-                              tangential_damping: 300.0}, simulation: {limit_frequency: 50.0}}}
-  - {robots: 8, sim: {floor: {stiffness: 1.0e+5, damping: 120.0, friction: 0.7, tangential_stiffness: 5.0e+4},
-                      simulation: {dt: 5.0e-4, limit_frequency: 200.0}}}
-  - {robots: 8, sim: {floor: {stiffness: 5.0e+4, damping: 200.0, friction: 0.8, tangential_stiffness: 1.0e+5}}}
-  - {robots: 8, sim: {floor: {stiffness: 2.0e+5, damping: 50.0, friction: 0.6, tangential_stiffness: 2.0e+5},
-                      simulation: {limit_frequency: 70.0}}}
+sim_groups:                    # 4 groups of 16 robots on ours, each its own contact (configs/sim.yaml fields that change)
+  - {robots: 16}                                                   # the default contact, 1 ms
+  - {robots: 16, sim: {floor: {stiffness: 5.0e+4, damping: 50.0, friction: 0.6, tangential_stiffness: 1.0e+4},
+                       simulation: {limit_frequency: 70.0}}}
+  - {robots: 16, sim: {floor: {stiffness: 2.0e+5, damping: 200.0, friction: 1.0, tangential_stiffness: 1.0e+6,
+                               tangential_damping: 300.0}, simulation: {limit_frequency: 150.0}}}
+  - {robots: 16, sim: {floor: {stiffness: 7.0e+4, damping: 150.0, friction: 0.5, tangential_stiffness: 3.0e+4},
+                       simulation: {dt: 5.0e-4, limit_frequency: 200.0}}}
 env:
   action_mode: pose
   residual_scale: 0.5

@@ -12,7 +12,11 @@
 #     --resume runs/rsl_scratch_quarter/final_model.pt
 # Stage 1 as run (2026-12-20, alone on the cores): 49.0 min, 5.7M steps at 1,952 steps/s, not the 3,220 of a walking
 # batch (falling robots are slow on MuJoCo); over its last 200 iterations 0.68 of the ended training episodes fell
-# (rsl_scratch.pt at 49 min on ours alone, 22.5M steps: 0.16). Stage 2 was started and is to be resumed.
+# (rsl_scratch.pt at 49 min on ours alone, 22.5M steps: 0.16). Stage 2 (two sittings: killed at 32 min, resumed
+# from model_4600.pt for 38.75 min): 71.0 min, 7.9M steps at 1,865 steps/s, 13.7M (3.4M on MuJoCo) in the 2 hours;
+# training falls 0.26 at its end. On tuning seeds 500-599 its final checkpoint falls in 0 / 100 on ours and 24 / 100
+# on MuJoCo at 0.060 m/s: it misses both goals and is not shipped (docs/sim2sim.md; curve:
+# docs/curves/rsl_scratch_quarter.csv, the whole run).
 seed: 0
 n_envs: 64                     # robots in the native batched env
 max_iterations: 50000
