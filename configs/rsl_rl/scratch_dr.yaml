@@ -15,6 +15,9 @@
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_dr.yaml
 #   mkdir -p runs/rsl_scratch_dr_smooth && cp runs/rsl_scratch_dr/curve.csv runs/rsl_scratch_dr_smooth/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_dr_smooth.yaml --resume runs/rsl_scratch_dr/final_model.pt
+# Stage 1 as run (2026-12-20, alone on the cores): 49.0 min, 9.6M steps at 3,268 steps/s; 0.48 of the ended training
+# episodes fell over its last 200 iterations (rsl_scratch.pt: 0.16). On tuning seeds 500-519: 4 / 20 falls on ours,
+# 20 / 20 on MuJoCo (rsl_scratch.pt 0 / 20 and 20 / 20). Curve: docs/curves/rsl_scratch_dr.csv. Stage 2 was started.
 seed: 0
 n_envs: 64                     # robots in the native batched env
 max_iterations: 50000
