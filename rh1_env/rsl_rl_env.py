@@ -207,20 +207,8 @@ def make_mixed(
         raise ValueError("make_mixed: the backend of each robot is set by mujoco_envs; do not pass backend")
     if not 0 <= k <= n:
         raise ValueError(f"mujoco_envs must be in [0, num_envs = {n}], got {mujoco_envs!r}")
-    parts = []
-    for count, backend, s in ((n - k, "ours", seed), (k, "mujoco", seed + n - k)):
-        if count:
-            parts.append(
-                RslRlVecEnv(
-                    count,
-                    seed=s,
-                    max_episode_length=max_episode_length,
-                    backend=backend,
-                    parallel=parallel and count > 1,
-                    **env_kwargs,
-                )
-            )
-    return parts[0] if len(parts) == 1 else ConcatVecEnv(parts)
+    groups = [{"robots": n - k, "backend": "ours"}, {"robots": k, "backend": "mujoco"}]
+    return make_groups([g for g in groups if g["robots"]], seed, max_episode_length, parallel=parallel, **env_kwargs)
 
 
 def _merged(base: dict, over: dict) -> dict:
@@ -310,7 +298,7 @@ def make_groups(
                 seed=seed + offset,
                 max_episode_length=max_episode_length,
                 backend=group["backend"],
-                sim_config=group_sim_config(base, group["sim"], f"groups[{g}].sim"),
+                sim_config=group_sim_config(base, group["sim"], f"groups[{g}].sim") if group["sim"] else base,
                 parallel=parallel and n > 1,
                 **env_kwargs,
             )
