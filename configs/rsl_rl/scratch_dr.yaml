@@ -17,7 +17,8 @@
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_dr_smooth.yaml --resume runs/rsl_scratch_dr/final_model.pt
 # Stage 1 as run (2026-12-20, alone on the cores): 49.0 min, 9.6M steps at 3,268 steps/s; 0.48 of the ended training
 # episodes fell over its last 200 iterations (rsl_scratch.pt: 0.16). On tuning seeds 500-519: 4 / 20 falls on ours,
-# 20 / 20 on MuJoCo (rsl_scratch.pt 0 / 20 and 20 / 20). Curve: docs/curves/rsl_scratch_dr.csv. Stage 2 was started.
+# 20 / 20 on MuJoCo (rsl_scratch.pt 0 / 20 and 20 / 20). Curve: docs/curves/rsl_scratch_dr.csv. After stage 2
+# (scratch_dr_smooth.yaml): 12 / 100 on ours, 74 / 100 on MuJoCo on tuning seeds 500-599; not shipped (docs/sim2sim.md).
 seed: 0
 n_envs: 64                     # robots in the native batched env
 max_iterations: 50000

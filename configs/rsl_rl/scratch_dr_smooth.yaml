@@ -4,6 +4,9 @@
 # on MuJoCo).
 #   mkdir -p runs/rsl_scratch_dr_smooth && cp runs/rsl_scratch_dr/curve.csv runs/rsl_scratch_dr_smooth/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_dr_smooth.yaml --resume runs/rsl_scratch_dr/final_model.pt
+# As run (2026-12-20/21, three sittings): 71.0 min, 15.0M steps at 3,512 steps/s. On tuning seeds 500-599 the final
+# checkpoint falls in 12 / 100 on ours (0.050 m/s) and 74 / 100 on MuJoCo; model_11600 7 / 100 and 73 / 100. Not shipped
+# (docs/sim2sim.md). Curve: docs/curves/rsl_scratch_dr_smooth.csv.
 seed: 0
 n_envs: 64
 max_iterations: 50000
