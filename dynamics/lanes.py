@@ -924,8 +924,8 @@ def run_serial(WS, P, n_sub, states, tau_seq, target_seq, push, push_time, sim_t
 
 @njit(cache=True, fastmath=FM, error_model='numpy', parallel=True)
 def run_parallel(WS, P, n_sub, states, tau_seq, target_seq, push, push_time, sim_time, applied, status):
-    for blk in prange(WS.shape[0]):
-        run_block(blk, WS, P, n_sub, states, tau_seq, target_seq, push, push_time, sim_time, applied, status)
+    for blk in prange(WS.shape[0]):  # prange's index is uint64: run_block gets run_serial's int64 signature
+        run_block(np.int64(blk), WS, P, n_sub, states, tau_seq, target_seq, push, push_time, sim_time, applied, status)
 ''')
         kin = self.model.body_kin
         com = kin[:, KIN_H : KIN_H + 3] / np.maximum(kin[:, KIN_MASS : KIN_MASS + 1], 1e-300)

@@ -406,12 +406,13 @@ def simulate_robot(
     v0 = state[nq : nq + nv]
     status[r] = SIM_OK
     chunks = tau_seq.shape[0]
+    euler = integrator == 0
     for sub in range(n_sub):
         pushing = push_time[r] > 0.0
         chunk = sub * chunks // n_sub
         tau_ff = tau_seq[chunk]
         q_target = target_seq[chunk]
-        if integrator == 0:
+        if euler:
             st = _acceleration(
                 r,
                 topology,
@@ -424,7 +425,7 @@ def simulate_robot(
                 jparams,
                 q0,
                 v0,
-                True,
+                euler,  # update the anchors (True here), a bool like RK4's s == 0: one compiled _acceleration
                 dt,
                 tau_ff,
                 q_target,
@@ -600,7 +601,7 @@ def report_all(
     """:func:`report_robot` for every robot (after the lane kernels' substeps)."""
     for r in prange(states.shape[0]):
         report_robot(
-            r,
+            np.int64(r),  # prange's index is uint64: cast, so that report_robot has one compiled signature
             topology,
             body_kin,
             groups,
@@ -731,7 +732,7 @@ def simulate_parallel(
 ):
     for r in prange(states.shape[0]):
         simulate_robot(
-            r,
+            np.int64(r),  # as in report_all: one compiled signature of simulate_robot with simulate_serial's
             topology,
             body_kin,
             gravity,
