@@ -60,7 +60,7 @@ def run(spec: str, impulse: float, episodes: int, seed: int, seconds: float = 20
     alive = np.ones(n, dtype=bool)  # robots still in their first episode (a fallen one is reset and walks on)
 
     def recorded(body, force, duration, robots):
-        cos_h, sin_h = core._heading()  # the pelvis heading the step action and capture-point stepping use
+        cos_h, sin_h = core.heading()  # the pelvis heading the step action and capture-point stepping use
         k_all = core.sample_index() % RING
         R = core.gen.rings
         for i in robots:

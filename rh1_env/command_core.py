@@ -321,8 +321,9 @@ class CommandCore:
         holds whole strides and the sway from foot to foot averages out whatever the timing."""
         return 2.0 * self.params.step_period if seconds is None else float(seconds)
 
-    def _heading(self) -> tuple[Array, Array]:
-        """cos ψ, sin ψ of each robot's pelvis heading ψ: the ZYX Euler yaw of its measured quaternion (x, y, z, w)."""
+    def heading(self) -> tuple[Array, Array]:
+        """cos ψ, sin ψ of each robot's pelvis heading ψ: the ZYX Euler yaw of its measured quaternion (x, y, z, w)
+        (the heading the step action and capture-point stepping use)."""
         x, y, z, w = (self.sim.q[:, 3 + j] for j in range(4))
         yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
         return np.cos(yaw), np.sin(yaw)
@@ -333,7 +334,7 @@ class CommandCore:
         by it at its commit and again at its lift-off, within the step limits (``OnlineGait.set_step_offset``).
         With ``step_action_deadband`` d, a step action of norm |a| ≤ d moves nothing and a larger one moves
         a (|a| − d) / ((1 − d) |a|): the small outputs a network gives on every step leave the steps alone."""
-        c, s = self._heading()
+        c, s = self.heading()
         d = self.config.step_action * _deadband(a, self.config.step_action_deadband)
         return np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]], axis=1)
 
@@ -362,7 +363,7 @@ class CommandCore:
         if self.config.step_action <= 0.0:
             raise EnvConfigError("step_action: the env has no step action (step_action is 0)")
         off = self._capture_point_step(self.capture_point_error(), gain)
-        c, s = self._heading()
+        c, s = self.heading()
         local = np.stack([c * off[:, 0] + s * off[:, 1], -s * off[:, 0] + c * off[:, 1]], axis=1)
         return np.clip(_deadband_inverse(local / self.config.step_action, self.config.step_action_deadband), -1.0, 1.0)
 
