@@ -219,20 +219,20 @@ def _merged(base: dict, over: dict) -> dict:
     return out
 
 
-def group_sim_config(base: Any, sim: dict | None, where: str = "sim") -> dict:
-    """The simulator settings of one group of :func:`make_groups`: ``sim`` (``configs/sim.yaml``'s sections,
-    only the fields that change: ``{floor: {stiffness: 5.0e+4}, simulation: {dt: 5.0e-4}}``) over ``base``
-    (the env's ``sim_config``: a path, a dict or None for ``configs/sim.yaml``), checked by
-    :meth:`dynamics.SimConfig.load`; a wrong field raises an error that names ``where``."""
-    from dynamics.contact import SIM_YAML, ConfigError, load_yaml
+def _sim_root(base: Any) -> dict:
+    """The env's ``sim_config`` as a dict: itself, or the YAML it names (None: ``configs/sim.yaml``)."""
+    from dynamics.contact import SIM_YAML, load_yaml
+
+    return base if isinstance(base, dict) else load_yaml(SIM_YAML if base is None else base)
+
+
+def _group_sim(root: dict, sim: Any, where: str) -> dict:
+    """``sim`` merged over ``root`` and checked by :meth:`dynamics.SimConfig.load` (errors name ``where``)."""
+    from dynamics.contact import ConfigError
     from dynamics.simulator import SimConfig
 
     if sim is not None and not isinstance(sim, dict):
         raise ValueError(f"{where} must be a mapping of configs/sim.yaml sections or null, got {sim!r}")
-    if isinstance(base, dict):
-        root = base
-    else:
-        root = load_yaml(SIM_YAML if base is None else base)
     merged = _merged(root, sim or {})
     try:
         SimConfig.load(merged)
@@ -241,12 +241,20 @@ def group_sim_config(base: Any, sim: dict | None, where: str = "sim") -> dict:
     return merged
 
 
-def check_groups(groups: Any, base: Any = None, num_envs: int | None = None, where: str = "groups") -> list[dict]:
-    """:func:`make_groups`' ``groups``, checked (a wrong field raises an error that names it, with the group's
-    index), defaults filled in (``backend: ours``, ``sim: {}``); ``num_envs``, when given, must be the sum of
-    the groups' robots. ``base`` is the env's ``sim_config`` that each group's ``sim`` is merged over."""
+def group_sim_config(base: Any, sim: dict | None, where: str = "sim") -> dict:
+    """The simulator settings of one group of :func:`make_groups`: ``sim`` (``configs/sim.yaml``'s sections,
+    only the fields that change: ``{floor: {stiffness: 5.0e+4}, simulation: {dt: 5.0e-4}}``) over ``base``
+    (the env's ``sim_config``: a path, a dict or None for ``configs/sim.yaml``), checked by
+    :meth:`dynamics.SimConfig.load`; a wrong field raises an error that names ``where``."""
+    return _group_sim(_sim_root(base), sim, where)
+
+
+def _resolve_groups(groups: Any, base: Any, num_envs: int | None, where: str) -> list[tuple[dict, Any]]:
+    """Each group checked, with defaults filled in, beside its simulator settings: the merged dict, or ``base``
+    itself for a group that changes nothing (:func:`check_groups` documents the checks)."""
     if not isinstance(groups, (list, tuple)) or not groups:
         raise ValueError(f"{where} must be a non-empty list of mappings (robots, backend, sim), got {groups!r}")
+    root = None  # base as a dict, read once when a group changes something
     out = []
     for g, group in enumerate(groups):
         at = f"{where}[{g}]"
@@ -262,12 +270,21 @@ def check_groups(groups: Any, base: Any = None, num_envs: int | None = None, whe
         if backend not in ("ours", "mujoco"):
             raise ValueError(f"{at}.backend must be 'ours' or 'mujoco', got {backend!r}")
         sim = group.get("sim") or {}
-        group_sim_config(base, sim, f"{at}.sim")
-        out.append({"robots": n, "backend": backend, "sim": sim})
-    total = sum(g["robots"] for g in out)
+        if root is None:
+            root = _sim_root(base)
+        merged = _group_sim(root, sim, f"{at}.sim")
+        out.append(({"robots": n, "backend": backend, "sim": sim}, merged if sim else base))
+    total = sum(grp["robots"] for grp, _ in out)
     if num_envs is not None and total != num_envs:
         raise ValueError(f"{where}: the groups' robots add up to {total}, but the batch has {num_envs} (n_envs)")
     return out
+
+
+def check_groups(groups: Any, base: Any = None, num_envs: int | None = None, where: str = "groups") -> list[dict]:
+    """:func:`make_groups`' ``groups``, checked (a wrong field raises an error that names it, with the group's
+    index), defaults filled in (``backend: ours``, ``sim: {}``); ``num_envs``, when given, must be the sum of
+    the groups' robots. ``base`` is the env's ``sim_config`` that each group's ``sim`` is merged over."""
+    return [grp for grp, _ in _resolve_groups(groups, base, num_envs, where)]
 
 
 def make_groups(
@@ -290,7 +307,7 @@ def make_groups(
         raise ValueError("make_groups: each group names its backend; do not pass backend")
     base = env_kwargs.pop("sim_config", None)
     parts, offset = [], 0
-    for g, group in enumerate(check_groups(groups, base)):
+    for group, sim_config in _resolve_groups(groups, base, None, "groups"):
         n = group["robots"]
         parts.append(
             RslRlVecEnv(
@@ -298,7 +315,7 @@ def make_groups(
                 seed=seed + offset,
                 max_episode_length=max_episode_length,
                 backend=group["backend"],
-                sim_config=group_sim_config(base, group["sim"], f"groups[{g}].sim") if group["sim"] else base,
+                sim_config=sim_config,
                 parallel=parallel and n > 1,
                 **env_kwargs,
             )
