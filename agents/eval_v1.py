@@ -70,7 +70,7 @@ class Row:
     zmp_rms: float  # m
     com_rms: float  # m
     energy_per_m: float  # J/m
-    simulator: str = "ours"  # the physics backend (rh1_env.physics)
+    simulator: str = "ours"  # the physics backend (rh1_env.physics), with its settings where not configs/sim.yaml's
     velocity_error_chord: float = float("nan")  # m/s, the measure before 2026-12-15 (window_errors)
 
     def markdown(self, simulator: bool = False) -> str:
@@ -274,6 +274,9 @@ def evaluate(
     for cond in conditions:
         kw: dict = {**(env_kwargs or {}), **(dict(pushes) if cond.startswith("pushes") else {})}
         for (name, spec), backend in itertools.product(controllers.items(), backends):
+            from agents.policies import policy_env_kwargs
+
+            note = settings_note({**policy_env_kwargs(spec), **kw}.get("sim_config"), backend)
             parts = []
             for chunk in chunks:
                 fl = None
@@ -296,12 +299,45 @@ def evaluate(
                     zmp_rms=float(np.sqrt(r["ez"].sum() / max(r["ne"].sum(), 1))),
                     com_rms=float(np.sqrt(r["ec"].sum() / max(r["ne"].sum(), 1))),
                     energy_per_m=float(r["energy"].sum() / max(r["path"].sum(), 1e-9)),
-                    simulator=backend,
+                    simulator=backend + note,
                     velocity_error_chord=episode_mean(r["velocity_error_chord"]),
                 )
             )
     bar.close()
     return rows
+
+
+SIM_SYMBOLS = {
+    "stiffness": ("K_f", "N/m"),
+    "damping": ("K_d", "N·s/m"),
+    "friction": ("μ", ""),
+    "tangential_stiffness": ("K_t", "N/m"),
+    "tangential_damping": ("D_t", "N·s/m"),
+    "limit_frequency": ("stops", "rad/s"),
+}
+
+
+OURS_ONLY = ("tangential_stiffness", "tangential_damping")  # our anchor spring: MuJoCo's friction rows have none
+
+
+def settings_note(sim_config, backend: str = "ours") -> str:
+    """The simulator settings that differ from ``configs/sim.yaml``'s, for a table's simulator column: ``""``
+    for none, else e.g. ``" (dt 0.5 ms, K_t 3e+06 N/m, D_t 500 N·s/m)"`` (a policy trained on other settings
+    plays on them, :data:`agents.policies.POLICY_ENV`); on ``mujoco`` without the fields it has no use for."""
+    from dynamics.simulator import SimConfig
+
+    have, base = SimConfig.load(sim_config), SimConfig.load(None)
+    parts = []
+    if have.dt != base.dt:
+        parts.append(f"dt {have.dt * 1e3:g} ms")
+    pairs = [(k, v, asdict(base.floor)[k]) for k, v in asdict(have.floor).items()]
+    sim = ("integrator", "max_speed", "limit_frequency", "limit_damping_ratio", "contacts")
+    pairs += [(k, getattr(have, k), getattr(base, k)) for k in sim]
+    for k, v, b in pairs:
+        if v != b and not (backend == "mujoco" and k in OURS_ONLY):
+            sym, unit = SIM_SYMBOLS.get(k, (k, ""))
+            parts.append(f"{sym} {v:g}{' ' + unit if unit else ''}" if isinstance(v, float) else f"{sym} {v}")
+    return f" ({', '.join(parts)})" if parts else ""
 
 
 def label(spec: str) -> str:
@@ -381,7 +417,7 @@ def run_from_args(args: argparse.Namespace) -> int:
             tuple(args.conditions),
             {"push_impulse": tuple(args.push_impulse), "push_interval": tuple(args.push_interval)},
         )
-    with_sim = backends != ("ours",)
+    with_sim = backends != ("ours",) or any(r.simulator != "ours" for r in rows)
     print(HEADER_SIM if with_sim else HEADER)
     for r in rows:
         print(r.markdown(with_sim))
@@ -407,4 +443,4 @@ if __name__ == "__main__":
     raise SystemExit(main())
 
 
-__all__ = ["Row", "evaluate", "play"]
+__all__ = ["Row", "evaluate", "play", "settings_note"]

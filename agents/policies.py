@@ -161,6 +161,7 @@ POLICY_ENV = (
     "step_action",
     "step_action_deadband",
     "gait_timing",
+    "sim_config",
 )
 
 
@@ -194,6 +195,13 @@ class _CheckpointPolicy:
                 if key not in POLICY_ENV:
                     continue
                 have = getattr(cfg, key, None)
+                if key == "sim_config":  # None is configs/sim.yaml: compared as the settings they load
+                    if not _same_sim(have, val):
+                        raise ValueError(
+                            f"{path}: the policy was trained with sim_config = {val!r}, the env has {have!r}; "
+                            f"make the env with the run's env settings (policy_env_kwargs)"
+                        )
+                    continue
                 same = _same_timing if key == "gait_timing" else _same
                 if have is not None and not same(have, val):
                     raise ValueError(
@@ -241,6 +249,14 @@ def _same_timing(a, b) -> bool:
         return _timing(a) == _timing(b)
     except (TypeError, ValueError):
         return a == b
+
+
+def _same_sim(a, b) -> bool:
+    """The same simulator settings, however they are given (None: ``configs/sim.yaml``; a path; a dict of the
+    sections that change, over the defaults): ``dynamics.SimConfig.load`` of each is compared."""
+    from dynamics.simulator import SimConfig
+
+    return SimConfig.load(a) == SimConfig.load(b)
 
 
 def _same(a, b) -> bool:

@@ -122,3 +122,16 @@ def test_set_gives_every_controller_the_settings_and_a_checkpoint_refuses_others
     assert GaitParams.from_yaml().t_double == timing["t_double"]
     same = ["--set", "gait_timing.t_single=0.4", "gait_timing.min_t_single=0.4"]
     assert rh1(["eval", "--policy", policy, "--episodes", "1", "--seconds", "1", "--out", str(tmp_path), *same]) == 0
+
+
+def test_settings_note_names_what_differs_from_configs_sim_yaml() -> None:
+    """A policy trained on other simulator settings plays on them, and its table row says which."""
+    from agents.eval_v1 import settings_note
+
+    assert settings_note(None) == ""
+    assert settings_note({"simulation": {"dt": 1.0e-3}, "floor": {"stiffness": 1.0e5}}) == ""  # the defaults
+    fine = {"simulation": {"dt": 5.0e-4}, "floor": {"tangential_stiffness": 3.0e6, "tangential_damping": 500.0}}
+    assert settings_note(fine) == " (dt 0.5 ms, K_t 3e+06 N/m, D_t 500 N·s/m)"
+    assert settings_note(fine, "mujoco") == " (dt 0.5 ms)"  # MuJoCo's friction has no anchor spring
+    other = {"floor": {"friction": 0.5}, "simulation": {"integrator": "rk4"}}
+    assert settings_note(other) == " (μ 0.5, integrator rk4)"

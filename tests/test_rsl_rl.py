@@ -251,6 +251,33 @@ def test_bad_config_names_the_field(change, match) -> None:
         load_config({**TINY, **change})
 
 
+def test_a_policy_carries_its_simulator_settings(tmp_path) -> None:
+    """A run whose env has a ``sim_config`` (configs/rsl_rl/scratch_fine.yaml: a 0.5 ms step, a stiffer
+    tangential spring) plays on those settings: ``policy_env_kwargs`` gives them, the env built from them
+    simulates at 0.5 ms, an env on the defaults is refused with the field named, and the same settings
+    written out in full are accepted."""
+    from agents.policies import make_policy, policy_env_kwargs
+
+    fine = {"simulation": {"dt": 5.0e-4}, "floor": {"tangential_stiffness": 3.0e6, "tangential_damping": 500.0}}
+    cfg = {**TINY, "max_iterations": 1, "env": {**TINY["env"], "sim_config": fine}}
+    run = train(cfg, name="fine", out=tmp_path, progress=False)
+    spec = str(run / "final_model.pt")
+    kwargs = policy_env_kwargs(spec)
+    assert kwargs["sim_config"] == fine
+    env = Rh1WalkV1VectorEnv(2, parallel=False, **kwargs)
+    assert env.core.sim.dt == 5.0e-4 and env.core.sim.floor.tangential_stiffness == 3.0e6
+    obs, _ = env.reset(seed=[0, 1])
+    assert make_policy(spec, env)(obs).shape == (2, 21)
+    plain = {k: v for k, v in kwargs.items() if k != "sim_config"}
+    with pytest.raises(ValueError, match="sim_config"):
+        make_policy(spec, Rh1WalkV1VectorEnv(2, parallel=False, **plain))
+    full = {
+        "floor": {"stiffness": 1.0e5, "tangential_stiffness": 3.0e6, "tangential_damping": 500.0},
+        "simulation": {"dt": 5.0e-4, "integrator": "euler"},
+    }
+    make_policy(spec, Rh1WalkV1VectorEnv(2, parallel=False, **{**plain, "sim_config": full}))
+
+
 def test_a_policy_plays_under_other_rewards_but_not_other_actions() -> None:
     """The shipped 2-hour policy trained under its own reward weights: the env it plays in may reward
     differently (evaluation does not read rewards), but a different action scale is refused, named."""
