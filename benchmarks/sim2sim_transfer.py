@@ -10,6 +10,11 @@
 3. **One control step from the same states** (states of the policy's own episodes on ours, pose mode):
    both simulators from each state with the same targets, the joint rates' difference after 20 ms, in the
    air (1 m up: PD, saturation, implicit damping, no floor) with and without joint stops, and on the floor.
+4. **Time step and tangential spring** (``--convergence``; the same kind of states, on the floor): the
+   joint-rate difference after one control step between the simulators at 1, 0.5, 0.25 and 0.1 ms; each
+   simulator against its own 0.1 ms answer (how far its step is from converged); and at 1, 0.5 and 0.25 ms
+   with our tangential anchor spring stiffer (MuJoCo's friction rows have no spring), without joint stops,
+   and with MuJoCo's impedance d at 0.001 (the O(d) of the normal-force mapping).
 """
 
 from __future__ import annotations
@@ -24,18 +29,23 @@ from agents.policies import make_policy, policy_env_kwargs
 from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.core import leg_mask
 from rh1_env.mujoco_sim import MujocoBatchSimulator
+from rh1_env.rsl_rl_env import group_sim_config
 
 
 def falls(spec: str, backend: str, n: int, seconds: float = 10.0, floor=None, hook=None, **kw) -> tuple[int, dict]:
     """Falls of n episodes (seeds 9000 + i) and, on ours, where the policy lives (module doc, item 2)."""
-    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, backend=backend, **policy_env_kwargs(spec), **kw)
+    own = policy_env_kwargs(spec)
+    changed = "sim_config" in kw  # the policy on purpose on other simulator settings: over its own, unchecked
+    if changed:
+        kw = {**kw, "sim_config": group_sim_config(own.get("sim_config"), kw["sim_config"])}
+    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, backend=backend, **{**own, **kw})
     env.core.footsteps_in_info = False
     sim = env.core.sim
     if floor:
         sim.set_floor(**floor)
     if hook:
         hook(sim)
-    policy = make_policy(spec, env)
+    policy = make_policy(spec, None if changed and spec.endswith(".pt") else env)
     obs, _ = env.reset(seed=list(range(9000, 9000 + n)))
     m = sim.model
     alive = np.ones(n, dtype=bool)
@@ -66,14 +76,14 @@ def falls(spec: str, backend: str, n: int, seconds: float = 10.0, floor=None, ho
     return int(n - alive.sum()), stats
 
 
-def one_step(spec: str, n: int = 4, steps: int = 400, every: int = 4) -> None:
-    """Item 3 of the module doc."""
+def policy_states(spec: str, n: int = 4, steps: int = 400, every: int = 4) -> tuple[list, np.ndarray, np.ndarray]:
+    """(q, v, PD targets) every ``every`` control steps of ``n`` of the policy's own episodes on ours (seeds
+    9000…, the policy's env settings), and the env's PD gains (kp, kd); pose-mode policies only (else None)."""
     env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, **policy_env_kwargs(spec))
     env.core.footsteps_in_info = False
     cfg = env.core.config
     if cfg.action_mode != "pose":
-        print(f"one-step comparison: only for pose-mode policies ({spec} is {cfg.action_mode})")
-        return
+        return None
     policy = make_policy(spec, env)
     obs, _ = env.reset(seed=list(range(9000, 9000 + n)))
     recs = []
@@ -83,29 +93,86 @@ def one_step(spec: str, n: int = 4, steps: int = 400, every: int = 4) -> None:
             tgt = env.core._pose + cfg.residual_scale * a
             recs += [(env.core.sim.q[i].copy(), env.core.sim.v[i].copy(), tgt[i].copy()) for i in range(n)]
         obs, *_ = env.step(a)
-    m = dyn.rh1_model()
-    leg = leg_mask(m)
-    kp, kd = np.where(leg, cfg.kp_leg, cfg.kp_upper), np.where(leg, cfg.kd_leg, cfg.kd_upper)
+    leg = leg_mask(env.core.model)
+    return recs, np.where(leg, cfg.kp_leg, cfg.kp_upper), np.where(leg, cfg.kd_leg, cfg.kd_upper)
+
+
+def step_rates(sim, recs: list, lift: float = 0.0) -> np.ndarray:
+    """Joint rates after one control step (20 ms) of a one-robot simulator from each recorded state."""
+    out = []
+    for q, v, tgt in recs:
+        q = q.copy()
+        q[2] += lift
+        sim.reset_robot(0, q, v)
+        sim.step(None, round(0.02 / sim.dt), tgt)
+        out.append(sim.v[0, 6:].copy())
+    return np.array(out)
+
+
+def _stats(d: np.ndarray) -> str:
+    d = np.abs(d).max(axis=1)
+    return f"median {np.median(d):.3f}, p90 {np.percentile(d, 90):.3f} rad/s"
+
+
+def convergence(spec: str) -> None:
+    """Item 4 of the module doc."""
+    import rh1_env.mujoco_sim as mjs
+
+    got = policy_states(spec, every=8)
+    if got is None:
+        print(f"convergence: only for pose-mode policies ({spec})")
+        return
+    recs, kp, kd = got
+    print(f"  one control step from {len(recs)} of its states, on the floor (joint rates, max over joints):")
+
+    def pair(dt, floor=None, stops=True, d=mjs.IMPEDANCE):
+        sc = {"simulation": {"dt": dt, **({} if stops else {"limit_frequency": 0.0})}}
+        if floor:
+            sc["floor"] = floor
+        keep, mjs.IMPEDANCE = mjs.IMPEDANCE, d
+        try:
+            sims = [dyn.BatchSimulator(1, config=sc), MujocoBatchSimulator(1, config=sc, parallel=False)]
+        finally:
+            mjs.IMPEDANCE = keep
+        for s in sims:
+            s.set_pd_gains(kp, kd)
+        return [step_rates(s, recs) for s in sims]
+
+    runs = {dt: pair(dt) for dt in (0.001, 0.0005, 0.00025, 0.0001)}
+    for dt, (a, b) in runs.items():
+        print(f"    {dt * 1e3:g} ms, ours vs MuJoCo: {_stats(a - b)}")
+    for k, name in enumerate(("ours", "MuJoCo")):
+        for dt in (0.001, 0.0005, 0.00025):
+            print(f"    {name} at {dt * 1e3:g} ms vs its own 0.1 ms: {_stats(runs[dt][k] - runs[0.0001][k])}")
+    for dt in (0.001, 0.0005, 0.00025):
+        for kt, dtg in ((1e6, 300.0), (3e6, 500.0), (1e7, 1000.0)):
+            a, b = pair(dt, {"tangential_stiffness": kt, "tangential_damping": dtg})
+            print(f"    {dt * 1e3:g} ms, our tangential spring {kt:.0e} N/m, {dtg:g} N·s/m: {_stats(a - b)}")
+    a, b = pair(0.00025, stops=False)
+    print(f"    0.25 ms, no joint stops on either: {_stats(a - b)}")
+    a, b = pair(0.00025, d=0.001)
+    print(f"    0.25 ms, MuJoCo's impedance d 0.001 (shipped {mjs.IMPEDANCE:g}): {_stats(a - b)}")
+
+
+def one_step(spec: str, n: int = 4, steps: int = 400, every: int = 4) -> None:
+    """Item 3 of the module doc."""
+    got = policy_states(spec, n, steps, every)
+    if got is None:
+        print(f"one-step comparison: only for pose-mode policies ({spec})")
+        return
+    recs, kp, kd = got
+    own = policy_env_kwargs(spec).get("sim_config")  # the policy's simulator settings (None: configs/sim.yaml)
     for label, lift, stops in (
         ("in the air, no joint stops", 1.0, False),
         ("in the air, joint stops", 1.0, True),
         ("on the floor, joint stops", 0.0, True),
         ("on the floor, no joint stops", 0.0, False),
     ):
-        sc = None if stops else {"simulation": {"limit_frequency": 0.0}}
+        sc = group_sim_config(own, None if stops else {"simulation": {"limit_frequency": 0.0}})
         sims = [dyn.BatchSimulator(1, config=sc), MujocoBatchSimulator(1, config=sc, parallel=False)]
         for s in sims:
             s.set_pd_gains(kp, kd)
-        d = []
-        for q, v, tgt in recs:
-            q = q.copy()
-            q[2] += lift
-            out = []
-            for s in sims:
-                s.reset_robot(0, q, v)
-                s.step(None, 20, tgt)
-                out.append(s.v[0, 6:].copy())
-            d.append(np.abs(out[0] - out[1]).max())
+        d = np.abs(step_rates(sims[0], recs, lift) - step_rates(sims[1], recs, lift)).max(axis=1)
         print(
             f"  one control step from {len(recs)} of its states, {label}: joint-rate difference median "
             f"{np.median(d):.4f}, p90 {np.percentile(d, 90):.4f} rad/s"
@@ -124,8 +191,15 @@ def main() -> None:
         help="the outcome rows of these simulators (default both)",
     )
     ap.add_argument("--no-one-step", action="store_true", help="skip the one-step comparison (item 3)")
+    ap.add_argument(
+        "--convergence", action="store_true", help="only item 4: the time step and the tangential spring, one step"
+    )
     args = ap.parse_args()
     P, n = args.policy, args.episodes
+    if args.convergence:
+        print(f"{P}: time step and tangential spring")
+        convergence(P)
+        return
 
     def impratio(v):
         def hook(sim):
