@@ -260,6 +260,8 @@ def evaluate(
     ``env_kwargs``: Rh1Walk-v1 settings for every controller (``--set``), under the condition's."""
     from tqdm import tqdm
 
+    from agents.policies import policy_env_kwargs
+
     pushes = PUSHES if pushes is None else pushes
     floor = FLOOR if floor is None else floor
     seeds = list(range(seed, seed + episodes))
@@ -274,8 +276,6 @@ def evaluate(
     for cond in conditions:
         kw: dict = {**(env_kwargs or {}), **(dict(pushes) if cond.startswith("pushes") else {})}
         for (name, spec), backend in itertools.product(controllers.items(), backends):
-            from agents.policies import policy_env_kwargs
-
             note = settings_note({**policy_env_kwargs(spec), **kw}.get("sim_config"), backend)
             parts = []
             for chunk in chunks:

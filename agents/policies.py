@@ -195,15 +195,9 @@ class _CheckpointPolicy:
                 if key not in POLICY_ENV:
                     continue
                 have = getattr(cfg, key, None)
-                if key == "sim_config":  # None is configs/sim.yaml: compared as the settings they load
-                    if not _same_sim(have, val):
-                        raise ValueError(
-                            f"{path}: the policy was trained with sim_config = {val!r}, the env has {have!r}; "
-                            f"make the env with the run's env settings (policy_env_kwargs)"
-                        )
-                    continue
-                same = _same_timing if key == "gait_timing" else _same
-                if have is not None and not same(have, val):
+                same = _SAME.get(key, _same)
+                # an env's sim_config of None is configs/sim.yaml, compared as the settings it loads
+                if (have is not None or key == "sim_config") and not same(have, val):
                     raise ValueError(
                         f"{path}: the policy was trained with {key} = {val!r}, the env has {have!r}; "
                         f"make the env with the run's env settings (policy_env_kwargs)"
@@ -264,6 +258,9 @@ def _same(a, b) -> bool:
         return bool(np.allclose(np.asarray(a, dtype=float), np.asarray(b, dtype=float)))
     except (TypeError, ValueError):
         return a == b
+
+
+_SAME = {"gait_timing": _same_timing, "sim_config": _same_sim}  # POLICY_ENV fields not compared by _same
 
 
 __all__ = [

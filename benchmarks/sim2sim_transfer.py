@@ -76,7 +76,9 @@ def falls(spec: str, backend: str, n: int, seconds: float = 10.0, floor=None, ho
     return int(n - alive.sum()), stats
 
 
-def policy_states(spec: str, n: int = 4, steps: int = 400, every: int = 4) -> tuple[list, np.ndarray, np.ndarray]:
+def policy_states(
+    spec: str, n: int = 4, steps: int = 400, every: int = 4
+) -> tuple[list, np.ndarray, np.ndarray] | None:
     """(q, v, PD targets) every ``every`` control steps of ``n`` of the policy's own episodes on ours (seeds
     9000…, the policy's env settings), and the env's PD gains (kp, kd); pose-mode policies only (else None)."""
     env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, **policy_env_kwargs(spec))
@@ -95,6 +97,14 @@ def policy_states(spec: str, n: int = 4, steps: int = 400, every: int = 4) -> tu
         obs, *_ = env.step(a)
     leg = leg_mask(env.core.model)
     return recs, np.where(leg, cfg.kp_leg, cfg.kp_upper), np.where(leg, cfg.kd_leg, cfg.kd_upper)
+
+
+def sim_pair(config, kp: np.ndarray, kd: np.ndarray) -> list:
+    """One robot on ours and one on MuJoCo (serial), both on ``config`` with the PD gains (kp, kd)."""
+    sims = [dyn.BatchSimulator(1, config=config), MujocoBatchSimulator(1, config=config, parallel=False)]
+    for s in sims:
+        s.set_pd_gains(kp, kd)
+    return sims
 
 
 def step_rates(sim, recs: list, lift: float = 0.0) -> np.ndarray:
@@ -131,11 +141,9 @@ def convergence(spec: str) -> None:
             sc["floor"] = floor
         keep, mjs.IMPEDANCE = mjs.IMPEDANCE, d
         try:
-            sims = [dyn.BatchSimulator(1, config=sc), MujocoBatchSimulator(1, config=sc, parallel=False)]
+            sims = sim_pair(sc, kp, kd)
         finally:
             mjs.IMPEDANCE = keep
-        for s in sims:
-            s.set_pd_gains(kp, kd)
         return [step_rates(s, recs) for s in sims]
 
     runs = {dt: pair(dt) for dt in (0.001, 0.0005, 0.00025, 0.0001)}
@@ -169,9 +177,7 @@ def one_step(spec: str, n: int = 4, steps: int = 400, every: int = 4) -> None:
         ("on the floor, no joint stops", 0.0, False),
     ):
         sc = group_sim_config(own, None if stops else {"simulation": {"limit_frequency": 0.0}})
-        sims = [dyn.BatchSimulator(1, config=sc), MujocoBatchSimulator(1, config=sc, parallel=False)]
-        for s in sims:
-            s.set_pd_gains(kp, kd)
+        sims = sim_pair(sc, kp, kd)
         d = np.abs(step_rates(sims[0], recs, lift) - step_rates(sims[1], recs, lift)).max(axis=1)
         print(
             f"  one control step from {len(recs)} of its states, {label}: joint-rate difference median "
