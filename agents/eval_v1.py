@@ -344,6 +344,22 @@ def label(spec: str) -> str:
     return Path(spec).stem if spec.endswith((".pt", ".zip")) else spec
 
 
+def labels(specs: list[str]) -> dict[str, str]:
+    """Table label → controller for ``--policy``: a checkpoint's stem, or ``<folder>/<stem>`` where two share a
+    stem (two runs' ``final_model.pt``); the same controller twice is a ``ValueError`` naming ``--policy``."""
+    if len(set(specs)) < len(specs):
+        twice = sorted({s for s in specs if specs.count(s) > 1})
+        raise ValueError(f"--policy names {twice} more than once")
+    stems = [label(s) for s in specs]
+    out = {}
+    for s, stem in zip(specs, stems, strict=True):
+        key = f"{Path(s).parent.name}/{stem}" if stems.count(stem) > 1 else stem
+        if key in out:
+            raise ValueError(f"--policy: {out[key]} and {s} would share the label {key!r}; rename one")
+        out[key] = s
+    return out
+
+
 def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument(
         "--policy",
@@ -390,7 +406,10 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 def run_from_args(args: argparse.Namespace) -> int:
     if args.episodes < 1 or args.batch < 1:
         raise SystemExit("--episodes and --batch must be ≥ 1")
-    controllers = {label(s): s for s in args.policy}
+    try:
+        controllers = labels(list(args.policy))
+    except ValueError as e:
+        raise SystemExit(str(e)) from None
     backends = tuple(dict.fromkeys(args.backend))
     floor = {k: tuple(getattr(args, f"floor_{k}")) for k in FLOOR}
     env_kwargs = parse_set(args.set)

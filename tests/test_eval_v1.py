@@ -37,6 +37,25 @@ def test_cli_runs_and_rejects_bad_arguments(tmp_path) -> None:
         rh1(["eval", "--conditions", "moon", "--out", str(tmp_path)])
 
 
+def test_two_runs_final_models_get_two_rows(tmp_path) -> None:
+    """Two runs' ``final_model.pt`` share a stem: each keeps its own row (labelled by its folder), not the last
+    one alone; the same controller twice is refused, named."""
+    from agents.eval_v1 import labels
+
+    a, b = "runs/rsl_a/final_model.pt", "runs/rsl_b/final_model.pt"
+    got = labels([a, b, "runs/rsl_a/model_100.pt", "scripted"])
+    assert got == {
+        "rsl_a/final_model": a,
+        "rsl_b/final_model": b,
+        "model_100": "runs/rsl_a/model_100.pt",
+        "scripted": "scripted",
+    }
+    with pytest.raises(ValueError, match="more than once"):
+        labels([a, a])
+    with pytest.raises(SystemExit, match="zero"):
+        rh1(["eval", "--policy", "zero", "zero", "--episodes", "1", "--seconds", "1", "--out", str(tmp_path)])
+
+
 def _arc(vx: float, vy: float, wz: float, T: int, dt: float, sway: float = 0.0, stride: float = 1.7):
     """A COG that follows (vx, vy, ωz) exactly (closed form: velocity R(ψ) (vx, vy), ψ = ωz t), plus a lateral
     sway of amplitude ``sway`` in the heading frame with period ``stride`` (zero mean over a stride)."""
