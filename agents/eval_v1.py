@@ -154,8 +154,8 @@ def play(
 ) -> dict:
     """One batch: robot i plays the episode of seed ``seeds[i]`` (``command``: (vx, vy, ωz) held for the
     whole episode instead of drawn ones); returns per-episode arrays: ``fell``, the velocity and yaw-rate
-    errors (NaN: no walking time), ``walking_s`` and the sums behind the other metrics. ``backend``: the
-    simulator (``rh1_env.physics``)."""
+    errors (NaN: no walking time), ``walking_s``, ``fall_s`` (the time of the fall, NaN: none) and the sums
+    behind the other metrics. ``backend``: the simulator (``rh1_env.physics``)."""
     from agents.policies import make_policy, policy_env_kwargs
 
     n = len(seeds)
@@ -229,6 +229,7 @@ def play(
         walking[i] = len(ev) * core.control_dt
     return {
         "fell": fallen,
+        "fall_s": np.where(fallen, end * core.control_dt, np.nan),
         "walking_s": walking,
         "velocity_error": ev_ep,
         "velocity_error_chord": ec_ep,

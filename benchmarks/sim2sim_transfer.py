@@ -15,6 +15,9 @@
    simulator against its own 0.1 ms answer (how far its step is from converged); and at 1, 0.5 and 0.25 ms
    with our tangential anchor spring stiffer (MuJoCo's friction rows have no spring), without joint stops,
    and with MuJoCo's impedance d at 0.001 (the O(d) of the normal-force mapping).
+5. **When the falls come** (``--fall-times SEED``; ``rh1 eval``'s commanded 20 s episodes of ``--episodes`` seeds
+   from SEED, on each ``--backend``): the seed and time of each fall, to tell falls from a standing start (the
+   evaluation's episodes start standing, training's at ``reference_init``) from falls during the walk.
 """
 
 from __future__ import annotations
@@ -185,6 +188,19 @@ def one_step(spec: str, n: int = 4, steps: int = 400, every: int = 4) -> None:
         )
 
 
+def fall_times(spec: str, backends: list[str], seed: int, n: int, batch: int = 50) -> None:
+    """Item 5 of the module doc."""
+    from agents.eval_v1 import play
+
+    seeds = list(range(seed, seed + n))
+    chunks = [seeds[i : i + batch] for i in range(0, n, batch)]
+    for backend in backends:
+        t = np.concatenate([play(spec, c, 20.0, backend=backend)["fall_s"] for c in chunks])
+        fell = np.flatnonzero(~np.isnan(t))
+        when = ", ".join(f"{seeds[i]} at {t[i]:.1f} s" for i in fell[np.argsort(t[fell])])
+        print(f"  {backend}: {len(fell)} / {n} fell{': ' + when if len(fell) else ''}", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--policy", default="agents/pretrained/rsl_scratch.pt")
@@ -200,8 +216,15 @@ def main() -> None:
     ap.add_argument(
         "--convergence", action="store_true", help="only item 4: the time step and the tangential spring, one step"
     )
+    ap.add_argument(
+        "--fall-times", type=int, default=None, metavar="SEED", help="only item 5: when rh1 eval's episodes fall"
+    )
     args = ap.parse_args()
     P, n = args.policy, args.episodes
+    if args.fall_times is not None:
+        print(f"{P}: falls of {n} commanded 20 s episodes, seeds {args.fall_times}–{args.fall_times + n - 1}")
+        fall_times(P, args.backend, args.fall_times, n)
+        return
     if args.convergence:
         print(f"{P}: time step and tangential spring")
         convergence(P)

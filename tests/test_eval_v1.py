@@ -28,6 +28,17 @@ def test_metrics_on_a_standing_robot() -> None:
     assert r["zn"][0] == 0  # never in single support
 
 
+def test_fall_time_is_after_the_toppling_push() -> None:
+    """The zero action stands still on a zero command; an 80 N·s shove (1.6 m/s on 50 kg) at 0.5 s topples it:
+    each episode falls, after the push and within the episode, and ``fall_s`` is NaN exactly where none fell."""
+    still = {"command_zero_probability": 1.0, "command_interval": (100.0, 100.0)}
+    r = play("zero", [3, 4], seconds=3.0, push_impulse=(80.0, 80.0), push_interval=(0.5, 0.5), **still)
+    assert r["fell"].all()
+    assert np.all((r["fall_s"] > 0.5) & (r["fall_s"] <= 3.0)), r["fall_s"]
+    calm = play("zero", [3], seconds=1.0, **still)
+    assert not calm["fell"][0] and np.isnan(calm["fall_s"][0])
+
+
 def test_cli_runs_and_rejects_bad_arguments(tmp_path) -> None:
     assert rh1(["eval", "--policy", "zero", "--episodes", "2", "--seconds", "1", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "results.csv").exists()
