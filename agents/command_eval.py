@@ -25,7 +25,9 @@ Metrics, per episode, then averaged over episodes:
 whether the walk started from standing), for the robot and for the reference COG itself, each class's
 share of the windows and its contribution to the mean: it tells the planner's lag after a change
 from what a steady command leaves (the sway seen in a turning frame, a window that is not a whole
-stride once steps are shortened).
+stride once steps are shortened). Both velocities are taken in the robot's pelvis heading frame, so a
+robot that walks the reference's path with its pelvis turned by δ shows about |v| δ in both columns; the
+last column, the mean |ψ − ψ_ref| over the window, measures that offset.
 """
 
 from __future__ import annotations
@@ -110,7 +112,8 @@ def breakdown(
     measure: str = "heading",
 ) -> list[dict]:
     """The velocity error of ``play`` window by window (module doc; ``measure``: ``window_errors``), for the
-    robot's COG and the reference's;
+    robot's COG and the reference's (both in the robot's pelvis heading frame), and the mean offset
+    |ψ − ψ_ref| of the pelvis heading from the reference's over the window;
     returns one row per (time-since-change bin, from standing) class."""
     from agents.eval_v1 import window_errors
     from agents.policies import make_policy, policy_env_kwargs
@@ -126,7 +129,7 @@ def breakdown(
     core, sim, rows = env.core, env.core.sim, np.arange(n)
     steps, W, dt = round(seconds / core.control_dt), round(core.window(window) / core.control_dt), core.control_dt
     com, ref = np.zeros((2, steps + 1, n, 2))
-    yaw, cmd = np.zeros((steps + 1, n)), np.zeros((steps + 1, n, 3))
+    yaw, cmd, yaw_ref = np.zeros((steps + 1, n)), np.zeros((steps + 1, n, 3)), np.zeros((steps + 1, n))
     end = np.full(n, steps)
     for t in range(steps + 1):
         if t:
@@ -134,9 +137,13 @@ def breakdown(
             end[term & (end == steps)] = t
         com[t], ref[t] = sim.com()[:, :2], core.gen.rings["com"][rows, core.sample_index() % RING, :2]
         yaw[t], cmd[t] = 2.0 * np.arctan2(sim.q[:, 5], sim.q[:, 6]), core.command
+        qr = core.gen.rings["q"][rows, core.sample_index() % RING]
+        yaw_ref[t] = 2.0 * np.arctan2(qr[:, 5], qr[:, 6])
     env.close()
+    # |ψ − ψ_ref|, the pelvis heading's offset from the reference's, wrapped to [0, π], summed for window means
+    off = np.cumsum(np.abs(np.angle(np.exp(1j * (yaw - yaw_ref)))), axis=0)
     yaw = np.unwrap(yaw, axis=0)
-    err, since, fromzero = [], [], []
+    err, since, fromzero, heading = [], [], [], []
     for i in range(n):
         changes = [0, *(t for t in range(1, steps + 1) if np.any(cmd[t, i] != cmd[t - 1, i]))]
         ends, robot, _ = window_errors(com[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, dt, measure)
@@ -144,9 +151,10 @@ def breakdown(
         for t, v in zip(ends, zip(robot, reference, strict=True), strict=True):
             last = max(x for x in changes if x <= t)
             err.append(v)
+            heading.append((off[t, i] - off[t - W, i]) / W)
             since.append((t - last) * dt)
             fromzero.append(last == 0 or bool(np.all(np.abs(cmd[last - 1, i]) < 1e-12)))
-    err, since, fromzero = np.array(err), np.array(since), np.array(fromzero)
+    err, since, fromzero, heading = np.array(err), np.array(since), np.array(fromzero), np.array(heading)
     out = [
         {
             "since": "all",
@@ -155,6 +163,7 @@ def breakdown(
             "robot": err[:, 0].mean(),
             "reference": err[:, 1].mean(),
             "contribution": err[:, 0].mean(),
+            "heading": heading.mean(),
         }
     ]
     for lo, hi in BREAKDOWN_BINS:
@@ -169,6 +178,7 @@ def breakdown(
                         "robot": err[m, 0].mean(),
                         "reference": err[m, 1].mean(),
                         "contribution": err[m, 0].sum() / len(err),
+                        "heading": heading[m].mean(),
                     }
                 )
     return out
@@ -220,12 +230,12 @@ def main(argv: list[str] | None = None) -> None:
         t0 = time.perf_counter()
         print(
             "| since the last change | from standing | share of windows | robot (m/s) | reference (m/s) | "
-            "contribution (m/s) |\n|---|---|---|---|---|---|"
+            "contribution (m/s) | heading offset (rad) |\n|---|---|---|---|---|---|---|"
         )
         for r in breakdown(args.policy, args.episodes, args.seed, args.seconds, args.window, args.measure):
             print(
                 f"| {r['since']} | {r['from_standing']} | {r['share']:.3f} | {r['robot']:.4f} | "
-                f"{r['reference']:.4f} | {r['contribution']:.4f} |"
+                f"{r['reference']:.4f} | {r['contribution']:.4f} | {r['heading']:.4f} |"
             )
         print(f"seeds {args.seed}–{args.seed + args.episodes - 1}, {time.perf_counter() - t0:.0f} s")
         return

@@ -165,3 +165,16 @@ def test_settings_note_names_what_differs_from_configs_sim_yaml() -> None:
     assert settings_note(fine, "mujoco") == " (dt 0.5 ms)"  # MuJoCo's friction has no anchor spring
     other = {"floor": {"friction": 0.5}, "simulation": {"integrator": "rk4"}}
     assert settings_note(other) == " (μ 0.5, integrator rk4)"
+
+
+def test_breakdown_heading_offset_is_small_for_the_scripted_controller() -> None:
+    """command_eval --breakdown's heading column, |ψ − ψ_ref| over each window: the scripted controller
+    holds its pelvis on the reference's heading (0.007 rad measured over 20 episodes), while turning
+    commands of up to 0.4 rad/s move both headings by radians in 8 s. A sign or frame error in either
+    heading would show as an offset of the order of the turn itself."""
+    from agents.command_eval import breakdown
+
+    rows = breakdown("scripted", episodes=2, seed=500, seconds=8.0)
+    assert rows[0]["since"] == "all"
+    for r in rows:
+        assert 0.0 <= r["heading"] < 0.03, r
