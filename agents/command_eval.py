@@ -135,9 +135,10 @@ def breakdown(
         if t:
             obs, _, term, _, _ = env.step(pol(obs))
             end[term & (end == steps)] = t
-        com[t], ref[t] = sim.com()[:, :2], core.gen.rings["com"][rows, core.sample_index() % RING, :2]
+        k = core.sample_index() % RING
+        com[t], ref[t] = sim.com()[:, :2], core.gen.rings["com"][rows, k, :2]
         yaw[t], cmd[t] = 2.0 * np.arctan2(sim.q[:, 5], sim.q[:, 6]), core.command
-        qr = core.gen.rings["q"][rows, core.sample_index() % RING]
+        qr = core.gen.rings["q"][rows, k]
         yaw_ref[t] = 2.0 * np.arctan2(qr[:, 5], qr[:, 6])
     env.close()
     # |ψ − ψ_ref|, the pelvis heading's offset from the reference's, wrapped to [0, π], summed for window means
