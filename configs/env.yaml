@@ -62,6 +62,7 @@ reward:                        # weights; each term is in info["reward_<name>"]
   joint_limits: 0.0            # v1: -Σ joint angle beyond the URDF limits (rad)
   foot_slip: 0.0               # v1: -Σ horizontal speed (m/s) of the soles carrying > 10 % m g
   contact_force: 0.0           # v1: -Σ max(f_z / m g - 1.5, 0) over the soles (impacts)
+  heading: 0.0                 # v1: exp(-wrap(ψ - ψ_ref)² / σ²), pelvis yaw against the reference pelvis's
 reward_scales:                 # σ of the tracking terms
   zmp: 0.05                    # m
   com: 0.05                    # m
@@ -71,6 +72,7 @@ reward_scales:                 # σ of the tracking terms
   yaw_rate: 0.3                # rad/s (v1)
   velocity_mean: 0.1           # m/s (v1)
   yaw_rate_mean: 0.2           # rad/s (v1)
+  heading: 0.4                 # rad (v1)
 reward_window: null            # s: the window of velocity_mean and yaw_rate_mean; null: one stride, agents.eval_v1's
                                # window (2 step periods: 1.7 s at configs/gait.yaml's timing; follows gait.timing)
 disturbances:                  # horizontal pushes on the pelvis (evaluation, robust training)

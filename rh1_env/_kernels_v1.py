@@ -16,6 +16,13 @@ The contact-force term penalises each sole's vertical floor force (sampled at th
 ``CONTACT_FORCE_FREE`` = 1.5 body weights: the scripted walk's soles stay below 1.2 m g (1.17 at most over
 16 robots × 10 s; the load moves from foot to foot smoothly), while a quarter of the sole-steps of
 ``rsl_scratch_smooth.pt``, which stamps, are above 1.5 (up to 3.7).
+
+The heading term compares the pelvis yaw ψ with the reference pelvis's at the same sample. The COG, ZMP and
+feet terms hold the robot on the reference's path in the world, while the velocity terms measure in the
+robot's own heading frame: a pelvis turned by δ from the reference's walks the commanded velocity along a
+direction δ off that path, so the two pull apart by about |v| δ. The 0.5 ms from-scratch policies walk with
+their pelvis 0.3–0.5 rad off the reference's (``python -m agents.command_eval --breakdown``; the scripted
+controller 0.007 rad), and no other term measures it.
 """
 
 from __future__ import annotations
@@ -209,7 +216,14 @@ def observe_reward_v1_kernel(
         for f in range(2):
             cf += max(m[feet + 3 * f + 2] / mg - CONTACT_FORCE_FREE, 0.0)
         t[15] = -weights[15] * cf
-        reward[i] = acc + t[8] + t[9] + t[10] + t[11] + t[12] + t[13] + t[14] + t[15]
+        # heading: the pelvis yaw against the reference pelvis's (its base quaternion at the same sample),
+        # exp(−wrap(ψ − ψ_ref)² / σ²): the world-frame tracking terms follow the reference's path while the
+        # velocity terms are taken in the robot's own heading frame, so a turned pelvis pulls them apart (module doc)
+        qx, qy, qz, qw = r_q[i, ki, 3], r_q[i, ki, 4], r_q[i, ki, 5], r_q[i, ki, 6]
+        hr = math.atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+        dh = (hy - hr + math.pi) % (2.0 * math.pi) - math.pi
+        t[16] = weights[16] * math.exp(-dh * dh / scales[8] ** 2)
+        reward[i] = acc + t[8] + t[9] + t[10] + t[11] + t[12] + t[13] + t[14] + t[15] + t[16]
         terminated[i] = done
         fallen[i] = fl
         tilt[i] = ti

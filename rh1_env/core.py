@@ -36,7 +36,8 @@ ENV_YAML = CONFIG_DIR / "env.yaml"
 ACTION_MODES = ("residual", "absolute", "pose", "torque")
 REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
 # Rh1Walk-v1 adds the velocity-tracking terms, per step and over the stride (moving averages), and the
-# regularisers of a learned gait: action rate, joint angles beyond their limits, sliding loaded soles, impacts
+# regularisers of a learned gait: action rate, joint angles beyond their limits, sliding loaded soles, impacts;
+# and the pelvis heading against the reference's
 REWARD_TERMS_V1 = (
     *REWARD_TERMS,
     "velocity",
@@ -47,11 +48,22 @@ REWARD_TERMS_V1 = (
     "joint_limits",
     "foot_slip",
     "contact_force",
+    "heading",
 )
 COMMAND_AXES = ("vx", "vy", "wz")
 GAIT_TIMING = ("t_single", "t_double", "min_t_single")  # v1 gait.timing fields (GaitParams)
 # the exp-kernel terms, with a σ each
-SCALED_TERMS = ("zmp", "com", "joints", "feet", "velocity", "yaw_rate", "velocity_mean", "yaw_rate_mean")
+SCALED_TERMS = (
+    "zmp",
+    "com",
+    "joints",
+    "feet",
+    "velocity",
+    "yaw_rate",
+    "velocity_mean",
+    "yaw_rate_mean",
+    "heading",
+)
 LOOKAHEAD = (0.0, 0.1, 0.2, 0.4)  # s: reference COG and ZMP now and ahead in the observation
 
 
@@ -135,6 +147,7 @@ class EnvConfig:
             "joint_limits": 0.0,
             "foot_slip": 0.0,
             "contact_force": 0.0,
+            "heading": 0.0,
         }
     )
     reward_scales: dict = field(
@@ -147,6 +160,7 @@ class EnvConfig:
             "yaw_rate": 0.3,
             "velocity_mean": 0.1,
             "yaw_rate_mean": 0.2,
+            "heading": 0.4,
         }
     )
     # s, the window of velocity_mean and yaw_rate_mean; None: one stride of the env's gait (two step periods,

@@ -1,15 +1,18 @@
 """Rh1Walk-v1's stride-mean and regularising reward terms against their definitions, recomputed here in
 numpy from what the env reports (``info["velocity"]``, ``info["command"]``, the simulator's joint angles,
-sole poses and foot forces): velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip, contact_force."""
+sole poses and foot forces): velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip, contact_force,
+heading (against scipy's rotations of the measured and the reference pelvis quaternions)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from dynamics.simulator import MEAS_FEET
 from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.core import EnvConfig, EnvConfigError
+from rh1_env.gait.online import RING
 
 WEIGHTS = {"velocity_mean": 2.0, "yaw_rate_mean": 1.0, "action_rate": 0.5, "joint_limits": 2.0, "foot_slip": 0.3}
 SCALES = {"velocity_mean": 0.1, "yaw_rate_mean": 0.2}
@@ -137,11 +140,60 @@ def test_reward_is_the_sum_of_its_terms_and_new_terms_default_off() -> None:
     for info, _, _, _, r in out:
         np.testing.assert_allclose(r, sum(v for k, v in info.items() if k.startswith("reward_")), rtol=1e-12)
     cfg = EnvConfig.from_yaml_and_kwargs()
-    assert all(cfg.reward_weights[k] == 0.0 for k in (*WEIGHTS, "contact_force"))
+    assert all(cfg.reward_weights[k] == 0.0 for k in (*WEIGHTS, "contact_force", "heading"))
     env = Rh1WalkV1VectorEnv(1, parallel=False)
     env.reset(seed=0)
     _, _, _, _, info = env.step(np.ones((1, 21)))
-    assert all(info[f"reward_{k}"][0] == 0.0 for k in (*WEIGHTS, "contact_force"))
+    assert all(info[f"reward_{k}"][0] == 0.0 for k in (*WEIGHTS, "contact_force", "heading"))
+
+
+def _heading(quat_xyzw: np.ndarray) -> np.ndarray:
+    """The yaw of the pelvis's x axis in the floor plane, from scipy's rotation matrices."""
+    R = Rotation.from_quat(quat_xyzw).as_matrix()
+    return np.arctan2(R[:, 1, 0], R[:, 0, 0])
+
+
+def _want_heading(env, weight: float, sigma: float) -> np.ndarray:
+    core = env.core
+    ref = core.gen.rings["q"][np.arange(core.num_envs), core.sample_index() % RING]
+    d = np.angle(np.exp(1j * (_heading(core.sim.q[:, 3:7]) - _heading(ref[:, 3:7]))))  # wrapped to (−π, π]
+    return weight * np.exp(-(d**2) / sigma**2), d
+
+
+def test_heading_against_scipy_and_wraps_at_pi() -> None:
+    """A robot standing still (pose mode, zero action) while its reference turns at 0.4 rad/s: the heading
+    term follows exp(−wrap(ψ − ψ_ref)² / σ²) as the two part; then a robot turned to +3.0 rad against a
+    reference at −3.0 rad is 0.28 rad off (not 6.0: the term wraps)."""
+    env = Rh1WalkV1VectorEnv(
+        2,
+        parallel=False,
+        reward_weights={"heading": 1.5},
+        reward_scales={"heading": 0.3},
+        action_mode="pose",
+        residual_scale=0.5,
+        feedforward=False,
+    )
+    env.reset(seed=[3, 4], options={"command": [0.0, 0.0, 0.4]})
+    worst = 0.0
+    for _ in range(100):
+        _, _, term, _, info = env.step(np.zeros((2, 21)))
+        assert not term.any()
+        want, d = _want_heading(env, 1.5, 0.3)
+        np.testing.assert_allclose(info["reward_heading"], want, rtol=1e-9, atol=1e-12)
+        worst = max(worst, float(np.abs(d).max()))
+    assert worst > 0.2  # the reference turned away from the standing robot
+    # robot 0 turned to ψ = 3.0 rad, its reference now at −3.0 rad
+    core = env.core
+    q = core.sim.q[0].copy()
+    q[3:7] = Rotation.from_euler("z", 3.0).as_quat()
+    core.sim.reset_robot_on_floor(0, q)
+    k = core.sample_index()[0] % RING
+    core.gen.rings["q"][0, k, 3:7] = Rotation.from_euler("z", -3.0).as_quat()
+    _, _, _, _, info = core.evaluate()
+    want, d = _want_heading(env, 1.5, 0.3)
+    assert abs(d[0]) == pytest.approx(2.0 * np.pi - 6.0, abs=1e-6)
+    np.testing.assert_allclose(info["reward_heading"], want, rtol=1e-9, atol=1e-12)
+    assert info["reward_heading"][0] > 0.5
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, "x"])
