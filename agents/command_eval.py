@@ -27,7 +27,10 @@ share of the windows and its contribution to the mean: it tells the planner's la
 from what a steady command leaves (the sway seen in a turning frame, a window that is not a whole
 stride once steps are shortened). Both velocities are taken in the robot's pelvis heading frame, so a
 robot that walks the reference's path with its pelvis turned by δ shows about |v| δ in both columns; the
-last column, the mean |ψ − ψ_ref| over the window, measures that offset.
+heading column, the mean |ψ − ψ_ref| over the window, measures that offset. The last column is the share of
+the policy's action components beyond the env's bound ±1, where the env clips them: the 0.5 ms from-scratch
+policies hold about 70 % of theirs there (hip and waist yaw among them: their pelvis twist), and a joint whose
+Gaussian mean sits well beyond the bound gets no gradient from any reward term.
 """
 
 from __future__ import annotations
@@ -112,9 +115,11 @@ def breakdown(
     measure: str = "heading",
 ) -> list[dict]:
     """The velocity error of ``play`` window by window (module doc; ``measure``: ``window_errors``), for the
-    robot's COG and the reference's (both in the robot's pelvis heading frame), and the mean offset
-    |ψ − ψ_ref| of the pelvis heading from the reference's over the window;
-    returns one row per (time-since-change bin, from standing) class."""
+    robot's COG and the reference's (both in the robot's pelvis heading frame), the mean offset
+    |ψ − ψ_ref| of the pelvis heading from the reference's over the window, and the share of the
+    policy's action components beyond the env's bound ±1 (clipped there: a Gaussian policy whose mean sits
+    beyond it gets no reward gradient on that joint); returns one row per (time-since-change bin, from
+    standing) class."""
     from agents.eval_v1 import window_errors
     from agents.policies import make_policy, policy_env_kwargs
     from rh1_env.command_env import Rh1WalkV1VectorEnv
@@ -130,10 +135,13 @@ def breakdown(
     steps, W, dt = round(seconds / core.control_dt), round(core.window(window) / core.control_dt), core.control_dt
     com, ref = np.zeros((2, steps + 1, n, 2))
     yaw, cmd, yaw_ref = np.zeros((steps + 1, n)), np.zeros((steps + 1, n, 3)), np.zeros((steps + 1, n))
+    sat = np.zeros((steps + 1, n))
     end = np.full(n, steps)
     for t in range(steps + 1):
         if t:
-            obs, _, term, _, _ = env.step(pol(obs))
+            a = np.asarray(pol(obs))
+            sat[t] = (np.abs(a) > 1.0).mean(axis=1)
+            obs, _, term, _, _ = env.step(a)
             end[term & (end == steps)] = t
         k = core.sample_index() % RING
         com[t], ref[t] = sim.com()[:, :2], core.gen.rings["com"][rows, k, :2]
@@ -143,8 +151,9 @@ def breakdown(
     env.close()
     # |ψ − ψ_ref|, the pelvis heading's offset from the reference's, wrapped to [0, π], summed for window means
     off = np.cumsum(np.abs(np.angle(np.exp(1j * (yaw - yaw_ref)))), axis=0)
+    sat = np.cumsum(sat, axis=0)
     yaw = np.unwrap(yaw, axis=0)
-    err, since, fromzero, heading = [], [], [], []
+    err, since, fromzero, heading, clipped = [], [], [], [], []
     for i in range(n):
         changes = [0, *(t for t in range(1, steps + 1) if np.any(cmd[t, i] != cmd[t - 1, i]))]
         ends, robot, _ = window_errors(com[:, i], yaw[:, i], cmd[:, i], int(end[i]), W, dt, measure)
@@ -153,9 +162,11 @@ def breakdown(
             last = max(x for x in changes if x <= t)
             err.append(v)
             heading.append((off[t, i] - off[t - W, i]) / W)
+            clipped.append((sat[t, i] - sat[t - W, i]) / W)
             since.append((t - last) * dt)
             fromzero.append(last == 0 or bool(np.all(np.abs(cmd[last - 1, i]) < 1e-12)))
-    err, since, fromzero, heading = np.array(err), np.array(since), np.array(fromzero), np.array(heading)
+    err, since, fromzero = np.array(err), np.array(since), np.array(fromzero)
+    heading, clipped = np.array(heading), np.array(clipped)
     out = [
         {
             "since": "all",
@@ -165,6 +176,7 @@ def breakdown(
             "reference": err[:, 1].mean(),
             "contribution": err[:, 0].mean(),
             "heading": heading.mean(),
+            "clipped": clipped.mean(),
         }
     ]
     for lo, hi in BREAKDOWN_BINS:
@@ -180,6 +192,7 @@ def breakdown(
                         "reference": err[m, 1].mean(),
                         "contribution": err[m, 0].sum() / len(err),
                         "heading": heading[m].mean(),
+                        "clipped": clipped[m].mean(),
                     }
                 )
     return out
@@ -231,12 +244,12 @@ def main(argv: list[str] | None = None) -> None:
         t0 = time.perf_counter()
         print(
             "| since the last change | from standing | share of windows | robot (m/s) | reference (m/s) | "
-            "contribution (m/s) | heading offset (rad) |\n|---|---|---|---|---|---|---|"
+            "contribution (m/s) | heading offset (rad) | actions beyond ±1 |\n|---|---|---|---|---|---|---|---|"
         )
         for r in breakdown(args.policy, args.episodes, args.seed, args.seconds, args.window, args.measure):
             print(
                 f"| {r['since']} | {r['from_standing']} | {r['share']:.3f} | {r['robot']:.4f} | "
-                f"{r['reference']:.4f} | {r['contribution']:.4f} | {r['heading']:.4f} |"
+                f"{r['reference']:.4f} | {r['contribution']:.4f} | {r['heading']:.4f} | {r['clipped']:.1%} |"
             )
         print(f"seeds {args.seed}–{args.seed + args.episodes - 1}, {time.perf_counter() - t0:.0f} s")
         return

@@ -178,3 +178,17 @@ def test_breakdown_heading_offset_is_small_for_the_scripted_controller() -> None
     assert rows[0]["since"] == "all"
     for r in rows:
         assert 0.0 <= r["heading"] < 0.03, r
+        assert r["clipped"] == 0.0, r  # the scripted controller's residual is zero
+
+
+def test_breakdown_clipped_share_counts_actions_beyond_the_bound() -> None:
+    """The saturation column against the policy's own outputs: rsl_scratch_fine_e3m2_mixed.pt's Gaussian
+    means lie beyond ±1 in about 70 % of their components (most of them by 2-5), while the env clips at ±1;
+    a column taken after the clip would read 0 (and one that counted |a| ≥ 0 would read 100 %)."""
+    from pathlib import Path
+
+    from agents.command_eval import breakdown
+
+    policy = str(Path(__file__).resolve().parents[1] / "agents" / "pretrained" / "rsl_scratch_fine_e3m2_mixed.pt")
+    rows = breakdown(policy, episodes=2, seed=500, seconds=4.0)
+    assert 0.4 < rows[0]["clipped"] < 0.95, rows[0]

@@ -7,6 +7,11 @@
 # does, in the same budget.
 #   mkdir -p runs/rsl_scratch_fine_e3m2_mixed_heading && cp runs/rsl_scratch_fine_e3m2/curve.csv runs/rsl_scratch_fine_e3m2_mixed_heading/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_mixed_heading.yaml --resume runs/rsl_scratch_fine_e3m2/final_model.pt
+# Run in one sitting alone on the cores: 71.0 minutes, 13.0M steps at 3,057 steps/s. Its final checkpoint (chosen on
+# tuning seeds 500-699 from the fixed candidates final, 6700, 7200) held out (seeds 11000-11199, commands): 0.0 % falls
+# on ours and 1.0 % on MuJoCo (it transfers), but 0.0656 / 0.0709 m/s, and its pelvis sits further from the
+# reference's heading (0.66 rad), not closer: the offset is the policy's hip and waist yaw held at the action bound,
+# where the clipped Gaussian gives no gradient (docs/sim2sim.md, "The heading term"). Not shipped.
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
 max_iterations: 50000
