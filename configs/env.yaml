@@ -63,6 +63,7 @@ reward:                        # weights; each term is in info["reward_<name>"]
   foot_slip: 0.0               # v1: -Σ horizontal speed (m/s) of the soles carrying > 10 % m g
   contact_force: 0.0           # v1: -Σ max(f_z / m g - 1.5, 0) over the soles (impacts)
   heading: 0.0                 # v1: exp(-wrap(ψ - ψ_ref)² / σ²), pelvis yaw against the reference pelvis's
+  action_bound: 0.0            # v1: -mean(max(|a| - 1, 0)²) of the actions before the env clips them to ±1
 reward_scales:                 # σ of the tracking terms
   zmp: 0.05                    # m
   com: 0.05                    # m

@@ -151,6 +151,7 @@ class CommandCore:
         self._cp_com = np.zeros((N, 2))  # the COG at the last control step (capture-point stepping)
         self._action = np.zeros((N, self.nj))  # the clipped action of this control step, and the one before
         self._prev_action = np.zeros((N, self.nj))
+        self._excess = np.zeros(N)  # mean over the action components of max(|a| − 1, 0)², before the clip
         # the stride-mean window (control steps): reward_window s, by default one stride of this gait
         W = max(1, round(self.window(cfg.reward_window) / self.control_dt))
         self._ring = np.zeros((N, W, 6))  # its last W measured (vx, vy, ωz) and commands
@@ -264,6 +265,7 @@ class CommandCore:
         self.prev_com[i] = self.sim.com()[i]
         self._cp_com[i] = self.prev_com[i, :2]
         self._action[i] = 0.0
+        self._excess[i] = 0.0
         self._prev_action[i] = 0.0
         self._ring[i] = 0.0
         self._sums[i] = 0.0
@@ -285,6 +287,7 @@ class CommandCore:
         if cfg.push_impulse[1] > 0:
             self._push_due()
         act = np.clip(actions, -1.0, 1.0)
+        self._excess[:] = ((actions - act) ** 2).mean(axis=1)  # the action_bound term's (evaluate)
         a = act[:, : self.nj]
         if cfg.capture_point_gain > 0.0 or cfg.step_action > 0.0:
             offset = self._capture_point_offsets() if cfg.capture_point_gain > 0.0 else np.zeros((self.num_envs, 2))
@@ -435,6 +438,12 @@ class CommandCore:
             self._tilt,
             self.velocity,
         )
+        # action bound: −w mean_j max(|a_j| − 1, 0)² of the actions as given, before the env's clip to ±1; a Gaussian
+        # policy whose mean sits beyond the bound gets no gradient from the other terms (they see the clipped
+        # action), this one pulls it back (docs/sim2sim.md)
+        j = len(REWARD_TERMS_V1) - 1
+        self._terms[:, j] = -self._weights[j] * self._excess
+        self._reward += self._terms[:, j]
         if cfg.max_com_error > 0.0:  # early termination on tracking (DeepMimic): the COG strayed from the reference
             d = self.sim.com()[:, :2] - R["com"][self._rows, slot, :2]
             self._terminated |= (d[:, 0] ** 2 + d[:, 1] ** 2) > cfg.max_com_error**2

@@ -63,8 +63,10 @@ v0's eight terms (``Rh1Walk-v0``'s table), tracking the online reference, plus
 | foot_slip | 0 | −Σ horizontal speed (m/s) over the step of each sole carrying more than 10 % of m g |
 | contact_force | 0 | −Σ over the soles of max(f_z / m g − 1.5, 0), f_z the vertical floor force (impacts) |
 | heading | 0 | exp(−wrap(ψ − ψ_ref)² / 0.4²), ψ the pelvis yaw, ψ_ref the reference pelvis's at the same sample |
+| action_bound | 0 | −mean over the action components of max(abs(a) − 1, 0)², a as given, before the clip to ±1 |
 
-The last seven are off by default; ``configs/rsl_rl/scratch_smooth.yaml`` turns the first five of them on,
+action_bound needs the unclipped actions: rsl_rl and RLlib pass them, SB3's PPO clips to the action space first
+(there the term is 0). The last eight are off by default; ``configs/rsl_rl/scratch_smooth.yaml`` turns the first five of them on,
 ``configs/rsl_rl/scratch_gentle.yaml`` all six. The stride means
 reward what ``agents.eval_v1`` measures (the window's mean velocity) rather than the foot-to-foot sway
 within a stride; the regularisers are legged_gym's and humanoid-gym's against a stamping gait.
@@ -121,8 +123,8 @@ of the stride-mean rewards; default None: one stride of the gait, so it follows 
   at lift-off to the landing before (references differ after a command change); ``action_mode`` pose
   ``reference_init``, ``capture_point``, ``step_action`` and
   ``step_action_deadband`` were added with defaults that change nothing; so were the
-  reward terms velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip, contact_force and heading
-  (weight 0),
+  reward terms velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip, contact_force, heading and
+  action_bound (weight 0),
   ``reward_window`` and ``max_com_error`` (0). ``reward_window``'s default went from 1.7 s to one stride
   of the gait, the same 1.7 s at the default timing.
 * v0: one precomputed 8-step gait per episode (``rh1_env.walk_env``).

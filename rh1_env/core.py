@@ -37,7 +37,7 @@ ACTION_MODES = ("residual", "absolute", "pose", "torque")
 REWARD_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
 # Rh1Walk-v1 adds the velocity-tracking terms, per step and over the stride (moving averages), and the
 # regularisers of a learned gait: action rate, joint angles beyond their limits, sliding loaded soles, impacts;
-# and the pelvis heading against the reference's
+# the pelvis heading against the reference's; and the actions beyond the bound ±1, before the env clips them
 REWARD_TERMS_V1 = (
     *REWARD_TERMS,
     "velocity",
@@ -49,6 +49,7 @@ REWARD_TERMS_V1 = (
     "foot_slip",
     "contact_force",
     "heading",
+    "action_bound",
 )
 COMMAND_AXES = ("vx", "vy", "wz")
 GAIT_TIMING = ("t_single", "t_double", "min_t_single")  # v1 gait.timing fields (GaitParams)
@@ -148,6 +149,7 @@ class EnvConfig:
             "foot_slip": 0.0,
             "contact_force": 0.0,
             "heading": 0.0,
+            "action_bound": 0.0,
         }
     )
     reward_scales: dict = field(

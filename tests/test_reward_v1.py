@@ -1,7 +1,7 @@
 """Rh1Walk-v1's stride-mean and regularising reward terms against their definitions, recomputed here in
 numpy from what the env reports (``info["velocity"]``, ``info["command"]``, the simulator's joint angles,
 sole poses and foot forces): velocity_mean, yaw_rate_mean, action_rate, joint_limits, foot_slip, contact_force,
-heading (against scipy's rotations of the measured and the reference pelvis quaternions)."""
+action_bound, heading (against scipy's rotations of the measured and the reference pelvis quaternions)."""
 
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ def _rollout(steps: int, window: float | None = 0.4, actions=None, **kwargs):
     env = Rh1WalkV1VectorEnv(
         2,
         parallel=False,
-        reward_weights=WEIGHTS,
+        reward_weights=kwargs.pop("reward_weights", WEIGHTS),
         reward_scales=SCALES,
         action_mode="pose",
         residual_scale=0.5,
@@ -140,11 +140,28 @@ def test_reward_is_the_sum_of_its_terms_and_new_terms_default_off() -> None:
     for info, _, _, _, r in out:
         np.testing.assert_allclose(r, sum(v for k, v in info.items() if k.startswith("reward_")), rtol=1e-12)
     cfg = EnvConfig.from_yaml_and_kwargs()
-    assert all(cfg.reward_weights[k] == 0.0 for k in (*WEIGHTS, "contact_force", "heading"))
+    assert all(cfg.reward_weights[k] == 0.0 for k in (*WEIGHTS, "contact_force", "heading", "action_bound"))
     env = Rh1WalkV1VectorEnv(1, parallel=False)
     env.reset(seed=0)
     _, _, _, _, info = env.step(np.ones((1, 21)))
-    assert all(info[f"reward_{k}"][0] == 0.0 for k in (*WEIGHTS, "contact_force", "heading"))
+    assert all(info[f"reward_{k}"][0] == 0.0 for k in (*WEIGHTS, "contact_force", "heading", "action_bound"))
+
+
+def test_action_bound_against_numpy() -> None:
+    """−w mean_j max(|a_j| − 1, 0)² of the actions as given (the env clips them to ±1 for the PD): zero inside
+    the bound, and it grows beyond it, where every other term sees the same clipped action."""
+    w = 0.3
+    rng = np.random.default_rng(1)
+    raw = [rng.uniform(-3.0, 3.0, (2, 21)) for _ in range(12)]
+    raw[0][:] = rng.uniform(-1.0, 1.0, (2, 21))  # inside the bound: zero
+    _, out = _rollout(12, actions=lambda k: raw[k].copy(), reward_weights={**WEIGHTS, "action_bound": w})
+    for k, (info, *_rest) in enumerate(out):
+        a = raw[k].copy()
+        a[:, [3, 7]] = 1.5  # as _rollout sets the elbows
+        want = -w * (np.maximum(np.abs(a) - 1.0, 0.0) ** 2).mean(axis=1)
+        np.testing.assert_allclose(info["reward_action_bound"], want, rtol=1e-12, atol=1e-15)
+    assert out[5][0]["reward_action_bound"].max() < -0.05
+    np.testing.assert_allclose(out[0][0]["reward_action_bound"], -w * 2 * 0.25 / 21, rtol=1e-12)
 
 
 def _heading(quat_xyzw: np.ndarray) -> np.ndarray:
