@@ -155,11 +155,12 @@ def test_action_bound_against_numpy() -> None:
     raw = [rng.uniform(-3.0, 3.0, (2, 21)) for _ in range(12)]
     raw[0][:] = rng.uniform(-1.0, 1.0, (2, 21))  # inside the bound: zero
     _, out = _rollout(12, actions=lambda k: raw[k].copy(), reward_weights={**WEIGHTS, "action_bound": w})
-    for k, (info, *_rest) in enumerate(out):
+    for k, (info, _, _, _, r) in enumerate(out):
         a = raw[k].copy()
         a[:, [3, 7]] = 1.5  # as _rollout sets the elbows
         want = -w * (np.maximum(np.abs(a) - 1.0, 0.0) ** 2).mean(axis=1)
         np.testing.assert_allclose(info["reward_action_bound"], want, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(r, sum(v for n, v in info.items() if n.startswith("reward_")), rtol=1e-12)
     assert out[5][0]["reward_action_bound"].max() < -0.05
     np.testing.assert_allclose(out[0][0]["reward_action_bound"], -w * 2 * 0.25 / 21, rtol=1e-12)
 
