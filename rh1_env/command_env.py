@@ -66,8 +66,8 @@ v0's eight terms (``Rh1Walk-v0``'s table), tracking the online reference, plus
 | action_bound | 0 | −mean over the action components of max(abs(a) − 1, 0)², a as given, before the clip to ±1 |
 
 action_bound needs the unclipped actions: rsl_rl and RLlib pass them, SB3's PPO clips to the action space first
-(there the term is 0). The last eight are off by default; ``configs/rsl_rl/scratch_smooth.yaml`` turns the first five of them on,
-``configs/rsl_rl/scratch_gentle.yaml`` all six. The stride means
+(there the term is 0). The last eight are off by default; ``configs/rsl_rl/scratch_smooth.yaml`` turns the first
+five of them on, ``configs/rsl_rl/scratch_gentle.yaml`` the first six. The stride means
 reward what ``agents.eval_v1`` measures (the window's mean velocity) rather than the foot-to-foot sway
 within a stride; the regularisers are legged_gym's and humanoid-gym's against a stamping gait.
 
