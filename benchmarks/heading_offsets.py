@@ -22,6 +22,7 @@ import argparse
 import numpy as np
 
 from agents.policies import make_policy, policy_env_kwargs
+from rh1_env.command_core import quaternion_yaw
 from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.gait.online import RING
 
@@ -30,11 +31,6 @@ WINDOWS = ((0.0, 0.1), (0.1, 0.7), (0.7, 1.2), (1.2, 2.0), (2.0, 5.0), (5.0, 10.
 
 def _wrap(x: np.ndarray) -> np.ndarray:
     return np.angle(np.exp(1j * x))
-
-
-def _yaw(quat_xyzw: np.ndarray) -> np.ndarray:
-    x, y, z, w = (quat_xyzw[..., j] for j in range(4))
-    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def measure(policy: str, episodes: int = 20, seed: int = 500, seconds: float = 20.0) -> dict:
@@ -54,7 +50,7 @@ def measure(policy: str, episodes: int = 20, seed: int = 500, seconds: float = 2
         alive &= ~term
         k = core.sample_index() % RING
         q_ref, feet_ref = core.gen.rings["q"][rows, k], core.gen.rings["feet"][rows, k]
-        out["pelvis"].append(_wrap(_yaw(sim.q[:, 3:7]) - _yaw(q_ref[:, 3:7])))
+        out["pelvis"].append(_wrap(quaternion_yaw(sim.q[:, 3:7]) - quaternion_yaw(q_ref[:, 3:7])))
         out["soles"].append(_wrap(sim.sole_poses()[:, :, 3] - feet_ref[:, :, 3]).mean(axis=1))
         out["yaw_rate"].append(info["velocity"][:, 2] - info["command"][:, 2])
         out["joints"].append(sim.q[:, 7:] - q_ref[:, 7:])

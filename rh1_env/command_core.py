@@ -63,6 +63,13 @@ def _deadband_inverse(b: Array, d: float) -> Array:
     return np.where(size > 0.0, b * ((d + (1.0 - d) * size) / np.maximum(size, 1e-300)), 0.0)
 
 
+def quaternion_yaw(quat_xyzw: Array) -> Array:
+    """The ZYX Euler yaw (rad) of unit quaternions (x, y, z, w) along the last axis: the heading of a frame's x
+    axis in the floor plane."""
+    x, y, z, w = (quat_xyzw[..., j] for j in range(4))
+    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
 def action_size(njoints: int, step_action: float) -> int:
     """Rh1Walk-v1's action: one number per joint, then, with ``step_action`` > 0, the next step's offset (x, y)
     in the pelvis-heading frame (:meth:`CommandCore.apply`)."""
@@ -327,8 +334,7 @@ class CommandCore:
     def heading(self) -> tuple[Array, Array]:
         """cos ψ, sin ψ of each robot's pelvis heading ψ: the ZYX Euler yaw of its measured quaternion (x, y, z, w)
         (the heading the step action and capture-point stepping use)."""
-        x, y, z, w = (self.sim.q[:, 3 + j] for j in range(4))
-        yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        yaw = quaternion_yaw(self.sim.q[:, 3:7])
         return np.cos(yaw), np.sin(yaw)
 
     def _step_action_offsets(self, a: Array) -> Array:
@@ -441,7 +447,7 @@ class CommandCore:
         # action bound: −w mean_j max(|a_j| − 1, 0)² of the actions as given, before the env's clip to ±1; a Gaussian
         # policy whose mean sits beyond the bound gets no gradient from the other terms (they see the clipped
         # action), this one pulls it back (docs/sim2sim.md)
-        j = len(REWARD_TERMS_V1) - 1
+        j = REWARD_TERMS_V1.index("action_bound")
         self._terms[:, j] = -self._weights[j] * self._excess
         self._reward += self._terms[:, j]
         if cfg.max_com_error > 0.0:  # early termination on tracking (DeepMimic): the COG strayed from the reference
