@@ -84,9 +84,9 @@ def report(res: dict) -> None:
         order = np.argsort(-np.abs(ma))[:8]
         print(f"action components beyond ±1: {(np.abs(a) > 1.0).mean():.1%}; furthest mean actions:")
         print("  " + ", ".join(f"{names[j]} {ma[j]:+.2f}" for j in order))
-    starts = res["pelvis"][alive].size
+    robot_steps = res["pelvis"][alive].size
     neg = sum(res["pelvis"][alive[:, i], i].mean() < 0 for i in range(alive.shape[1]))
-    print(f"episodes whose mean pelvis offset is negative: {neg} of {alive.shape[1]} ({starts} robot-steps)")
+    print(f"episodes whose mean pelvis offset is negative: {neg} of {alive.shape[1]} ({robot_steps} robot-steps)")
 
 
 def main(argv: list[str] | None = None) -> None:
