@@ -7,8 +7,8 @@
 # This asks whether pulling the means back inside the bound does (docs/sim2sim.md).
 #   mkdir -p runs/rsl_scratch_fine_e3m2_mixed_bound && cp runs/rsl_scratch_fine_e3m2/curve.csv runs/rsl_scratch_fine_e3m2_mixed_bound/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_mixed_bound.yaml --resume runs/rsl_scratch_fine_e3m2/final_model.pt
-# Started 2026-12-21 and stopped at that session's end, about 41 minutes into the stage; its checkpoints, and stage
-# 1's, went with that machine's runs/, so it has no result. Superseded by scratch_fine_e3m2_bound.yaml and
+# Started 2026-12-21 and stopped at that session's end, about 55 minutes into the stage (the last checkpoint seen,
+# model_6300, at 40.8); its checkpoints, and stage 1's, went with that machine's runs/, so it has no result. Superseded by scratch_fine_e3m2_bound.yaml and
 # scratch_fine_e3m2_bound_mixed.yaml: the term at weight 1.0 from the first iteration of stage 1.
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
