@@ -121,14 +121,12 @@ def breakdown(
     beyond it gets no reward gradient on that joint); returns one row per (time-since-change bin, from
     standing) class."""
     from agents.eval_v1 import window_errors
-    from agents.policies import make_policy, policy_env_kwargs
-    from rh1_env.command_env import Rh1WalkV1VectorEnv
+    from agents.policies import make_policy, policy_vector_env
     from rh1_env.gait.online import RING
 
     seeds = list(range(seed, seed + episodes))
     n = len(seeds)
-    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, parallel=n > 1, **policy_env_kwargs(policy))
-    env.core.footsteps_in_info = False
+    env = policy_vector_env(policy, n, parallel=n > 1)
     pol = make_policy(policy, env)
     obs, _ = env.reset(seed=seeds)
     core, sim, rows = env.core, env.core.sim, np.arange(n)
@@ -145,6 +143,7 @@ def breakdown(
             end[term & (end == steps)] = t
         k = core.sample_index() % RING
         com[t], ref[t] = sim.com()[:, :2], core.gen.rings["com"][rows, k, :2]
+        # the twist about z, 2 atan2(q_z, q_w), as eval_v1.play measures heading
         yaw[t], cmd[t] = 2.0 * np.arctan2(sim.q[:, 5], sim.q[:, 6]), core.command
         qr = core.gen.rings["q"][rows, k]
         yaw_ref[t] = 2.0 * np.arctan2(qr[:, 5], qr[:, 6])

@@ -47,7 +47,6 @@ from pathlib import Path
 import numpy as np
 
 from agents.command_eval import episode_mean, parse_set
-from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.gait.online import RING
 
 PUSHES = {"push_impulse": (8.0, 12.0), "push_interval": (2.0, 4.0)}
@@ -156,13 +155,11 @@ def play(
     whole episode instead of drawn ones); returns per-episode arrays: ``fell``, the velocity and yaw-rate
     errors (NaN: no walking time), ``walking_s``, ``fall_s`` (the time of the fall, NaN: none) and the sums
     behind the other metrics. ``backend``: the simulator (``rh1_env.physics``)."""
-    from agents.policies import make_policy, policy_env_kwargs
+    from agents.policies import make_policy, policy_vector_env
 
     n = len(seeds)
-    env = Rh1WalkV1VectorEnv(  # env_kwargs over the policy's own settings (a policy checks them: a mismatch is named)
-        n, max_episode_steps=None, parallel=n > 1, backend=backend, **{**policy_env_kwargs(spec), **env_kwargs}
-    )
-    env.core.footsteps_in_info = False
+    # env_kwargs over the policy's own settings (a policy checks them: a mismatch is named)
+    env = policy_vector_env(spec, n, parallel=n > 1, backend=backend, **env_kwargs)
     if floor:
         env.core.sim.set_floor(**floor)
     policy = make_policy(spec, env)
@@ -185,6 +182,8 @@ def play(
     def snap(t: int) -> None:
         q = sim.q
         com[t] = sim.com()[:, :2]
+        # heading as the twist about z of the swing-twist split, 2 atan2(q_z, q_w): it equals the ZYX yaw of
+        # quaternion_yaw for a level pelvis and differs from it at second order in roll and pitch
         yaw[t] = 2.0 * np.arctan2(q[:, 5], q[:, 6])
         cmd[t] = core.command
 

@@ -182,6 +182,18 @@ def policy_env_kwargs(spec: str) -> dict:
     return {}
 
 
+def policy_vector_env(spec: str, n: int, **env_kwargs):
+    """The evaluation loops' batch: n Rh1Walk-v1 robots in the settings the controller ``spec`` acts in
+    (:func:`policy_env_kwargs`), ``env_kwargs`` over them (``backend``, ``parallel``, pushes, …), with no
+    truncation (``max_episode_steps=None``) and no footsteps in ``info``; a policy checks its settings against
+    it (:func:`make_policy`)."""
+    from rh1_env.command_env import Rh1WalkV1VectorEnv
+
+    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, **{**policy_env_kwargs(spec), **env_kwargs})
+    env.core.footsteps_in_info = False
+    return env
+
+
 class _CheckpointPolicy:
     """A trained actor as obs → action, deterministic; its run's env settings (``POLICY_ENV``: ``action_mode``,
     ``residual_scale``, …) must be those of the env it plays in, else ``ValueError`` names the first that
@@ -270,5 +282,6 @@ __all__ = [
     "SB3Policy",
     "make_policy",
     "policy_env_kwargs",
+    "policy_vector_env",
     "scripted_gains",
 ]

@@ -21,9 +21,8 @@ import argparse
 
 import numpy as np
 
-from agents.policies import make_policy, policy_env_kwargs
+from agents.policies import make_policy, policy_vector_env
 from rh1_env.command_core import quaternion_yaw
-from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.gait.online import RING
 
 WINDOWS = ((0.0, 0.1), (0.1, 0.7), (0.7, 1.2), (1.2, 2.0), (2.0, 5.0), (5.0, 10.0), (10.0, 15.0), (15.0, 20.0))
@@ -36,8 +35,7 @@ def _wrap(x: np.ndarray) -> np.ndarray:
 def measure(policy: str, episodes: int = 20, seed: int = 500, seconds: float = 20.0) -> dict:
     """Per control step and robot: pelvis and sole yaw offsets, yaw-rate error, joint offsets, raw actions and
     whether the robot still stands (module doc)."""
-    env = Rh1WalkV1VectorEnv(episodes, max_episode_steps=None, parallel=episodes > 1, **policy_env_kwargs(policy))
-    env.core.footsteps_in_info = False
+    env = policy_vector_env(policy, episodes, parallel=episodes > 1)
     pol = make_policy(policy, env)
     obs, _ = env.reset(seed=list(range(seed, seed + episodes)))
     core, sim, rows = env.core, env.core.sim, np.arange(episodes)

@@ -46,14 +46,12 @@ def classify(angle: float, stance: int) -> str:
 def run(spec: str, impulse: float, episodes: int, seed: int, seconds: float = 20.0, **env_kwargs) -> list[dict]:
     """One batch of ``episodes`` robots; a record per push made before the control step in which its robot fell:
     robot, time, class, single support (bool), fatal (bool)."""
-    from agents.policies import make_policy, policy_env_kwargs
-    from rh1_env.command_env import Rh1WalkV1VectorEnv
+    from agents.policies import make_policy, policy_vector_env
     from rh1_env.gait.online import RING
 
     n = episodes
-    kw = {**policy_env_kwargs(spec), "push_impulse": (impulse, impulse), "push_interval": (2.0, 4.0), **env_kwargs}
-    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, parallel=n > 1, **kw)
-    env.core.footsteps_in_info = False
+    kw = {"push_impulse": (impulse, impulse), "push_interval": (2.0, 4.0), **env_kwargs}
+    env = policy_vector_env(spec, n, parallel=n > 1, **kw)
     core, sim = env.core, env.core.sim
     pushes: list[dict] = []
     push = sim.push

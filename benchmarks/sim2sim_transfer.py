@@ -28,8 +28,7 @@ import time
 import numpy as np
 
 import dynamics as dyn
-from agents.policies import make_policy, policy_env_kwargs
-from rh1_env.command_env import Rh1WalkV1VectorEnv
+from agents.policies import make_policy, policy_env_kwargs, policy_vector_env
 from rh1_env.core import leg_mask
 from rh1_env.mujoco_sim import MujocoBatchSimulator
 from rh1_env.rsl_rl_env import group_sim_config
@@ -41,8 +40,7 @@ def falls(spec: str, backend: str, n: int, seconds: float = 10.0, floor=None, ho
     changed = "sim_config" in kw  # the policy on purpose on other simulator settings: over its own, unchecked
     if changed:
         kw = {**kw, "sim_config": group_sim_config(own.get("sim_config"), kw["sim_config"])}
-    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, backend=backend, **{**own, **kw})
-    env.core.footsteps_in_info = False
+    env = policy_vector_env(spec, n, backend=backend, **kw)
     sim = env.core.sim
     if floor:
         sim.set_floor(**floor)
@@ -84,8 +82,7 @@ def policy_states(
 ) -> tuple[list, np.ndarray, np.ndarray] | None:
     """(q, v, PD targets) every ``every`` control steps of ``n`` of the policy's own episodes on ours (seeds
     9000…, the policy's env settings), and the env's PD gains (kp, kd); pose-mode policies only (else None)."""
-    env = Rh1WalkV1VectorEnv(n, max_episode_steps=None, **policy_env_kwargs(spec))
-    env.core.footsteps_in_info = False
+    env = policy_vector_env(spec, n)
     cfg = env.core.config
     if cfg.action_mode != "pose":
         return None

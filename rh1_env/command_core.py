@@ -21,6 +21,8 @@ from .gait import GaitParams
 from .gait.online import RING, OnlineGait, _base_rates
 from .physics import make_simulator
 
+_ACTION_BOUND = REWARD_TERMS_V1.index("action_bound")  # the column of the one term set outside the kernel
+
 Array = NDArray[np.float64]
 LEAD = 8  # samples the reference is made ahead of the robots (40 ms)
 
@@ -447,7 +449,7 @@ class CommandCore:
         # action bound: −w mean_j max(|a_j| − 1, 0)² of the actions as given, before the env's clip to ±1; a Gaussian
         # policy whose mean sits beyond the bound gets no gradient from the other terms (they see the clipped
         # action), this one pulls it back (docs/sim2sim.md)
-        j = REWARD_TERMS_V1.index("action_bound")
+        j = _ACTION_BOUND
         self._terms[:, j] = -self._weights[j] * self._excess
         self._reward += self._terms[:, j]
         if cfg.max_com_error > 0.0:  # early termination on tracking (DeepMimic): the COG strayed from the reference
