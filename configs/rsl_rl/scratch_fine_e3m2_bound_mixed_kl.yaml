@@ -4,8 +4,11 @@
 # smaller updates keep it where it was at its best (docs/sim2sim.md).
 #   mkdir -p runs/rsl_scratch_fine_e3m2_bound_mixed_kl && cp runs/rsl_scratch_fine_e3m2_bound/curve.csv runs/rsl_scratch_fine_e3m2_bound_mixed_kl/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_bound_mixed_kl.yaml --resume runs/rsl_scratch_fine_e3m2_bound/final_model.pt
-# Started 2026-12-21 at the end of a session, unfinished: no result of it is claimed. Continue with --resume
-# runs/rsl_scratch_fine_e3m2_bound_mixed_kl/<last model_N.pt> --minutes <71 minus (its wall_s - 2940.1) / 60>.
+# As run (2026-12-21, alone on the cores, two sittings: 2.2 min, then --resume runs/rsl_scratch_fine_e3m2_bound_mixed_kl/
+# model_7300.pt --minutes 68.83): 71.0 min, 15.8M steps at 3,714 steps/s, 120.0 min and 45.3M steps in all. The final
+# checkpoint, chosen on tuning seeds 500-699 among it and 9900 and 10500 (fixed before looking), held out (seeds
+# 11000-11199): 8.0 % falls on ours and 6.0 % on MuJoCo at 0.0485 / 0.0485 m/s; 9900 (49 min into the stage) falls in
+# 16.5 % on the tuning seeds. Not shipped (docs/sim2sim.md).
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
 max_iterations: 50000
