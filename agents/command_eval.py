@@ -122,6 +122,7 @@ def breakdown(
     standing) class."""
     from agents.eval_v1 import window_errors
     from agents.policies import make_policy, policy_vector_env
+    from rh1_env.command_core import wrap_angle
     from rh1_env.gait.online import RING
 
     seeds = list(range(seed, seed + episodes))
@@ -149,7 +150,7 @@ def breakdown(
         yaw_ref[t] = 2.0 * np.arctan2(qr[:, 5], qr[:, 6])
     env.close()
     # |ψ − ψ_ref|, the pelvis heading's offset from the reference's, wrapped to [0, π], summed for window means
-    off = np.cumsum(np.abs(np.angle(np.exp(1j * (yaw - yaw_ref)))), axis=0)
+    off = np.cumsum(np.abs(wrap_angle(yaw - yaw_ref)), axis=0)
     sat = np.cumsum(sat, axis=0)
     yaw = np.unwrap(yaw, axis=0)
     err, since, fromzero, heading, clipped = [], [], [], [], []

@@ -22,14 +22,10 @@ import argparse
 import numpy as np
 
 from agents.policies import make_policy, policy_vector_env
-from rh1_env.command_core import quaternion_yaw
+from rh1_env.command_core import quaternion_yaw, wrap_angle
 from rh1_env.gait.online import RING
 
 WINDOWS = ((0.0, 0.1), (0.1, 0.7), (0.7, 1.2), (1.2, 2.0), (2.0, 5.0), (5.0, 10.0), (10.0, 15.0), (15.0, 20.0))
-
-
-def _wrap(x: np.ndarray) -> np.ndarray:
-    return np.angle(np.exp(1j * x))
 
 
 def measure(policy: str, episodes: int = 20, seed: int = 500, seconds: float = 20.0) -> dict:
@@ -48,8 +44,8 @@ def measure(policy: str, episodes: int = 20, seed: int = 500, seconds: float = 2
         alive &= ~term
         k = core.sample_index() % RING
         q_ref, feet_ref = core.gen.rings["q"][rows, k], core.gen.rings["feet"][rows, k]
-        out["pelvis"].append(_wrap(quaternion_yaw(sim.q[:, 3:7]) - quaternion_yaw(q_ref[:, 3:7])))
-        out["soles"].append(_wrap(sim.sole_poses()[:, :, 3] - feet_ref[:, :, 3]).mean(axis=1))
+        out["pelvis"].append(wrap_angle(quaternion_yaw(sim.q[:, 3:7]) - quaternion_yaw(q_ref[:, 3:7])))
+        out["soles"].append(wrap_angle(sim.sole_poses()[:, :, 3] - feet_ref[:, :, 3]).mean(axis=1))
         out["yaw_rate"].append(info["velocity"][:, 2] - info["command"][:, 2])
         out["joints"].append(sim.q[:, 7:] - q_ref[:, 7:])
         out["actions"].append(a.copy())

@@ -72,6 +72,11 @@ def quaternion_yaw(quat_xyzw: Array) -> Array:
     return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
+def wrap_angle(x: Array) -> Array:
+    """Angles (rad) wrapped to (−π, π]: the argument of e^{i x}."""
+    return np.angle(np.exp(1j * np.asarray(x)))
+
+
 def action_size(njoints: int, step_action: float) -> int:
     """Rh1Walk-v1's action: one number per joint, then, with ``step_action`` > 0, the next step's offset (x, y)
     in the pelvis-heading frame (:meth:`CommandCore.apply`)."""

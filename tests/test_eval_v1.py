@@ -167,6 +167,18 @@ def test_settings_note_names_what_differs_from_configs_sim_yaml() -> None:
     assert settings_note(other) == " (μ 0.5, integrator rk4)"
 
 
+def test_wrap_angle_against_the_closed_form() -> None:
+    """wrap_angle (the heading offsets' wrap) against θ − 2π round(θ / 2π): equal on (−π, π) and 2π-periodic, so a
+    heading offset of 350° reads −10°, not 350° (breakdown's heading column would otherwise count whole turns)."""
+    from rh1_env.command_core import wrap_angle
+
+    theta = np.linspace(-3.1, 3.1, 63)
+    for k in (-3, -1, 0, 1, 4):
+        np.testing.assert_allclose(wrap_angle(theta + 2.0 * np.pi * k), theta, atol=1e-12)
+    x = np.array([-7.0, -4.0, 4.0, 10.0])
+    np.testing.assert_allclose(wrap_angle(x), x - 2.0 * np.pi * np.round(x / (2.0 * np.pi)), atol=1e-12)
+
+
 def test_breakdown_heading_offset_is_small_for_the_scripted_controller() -> None:
     """command_eval --breakdown's heading column, |ψ − ψ_ref| over each window: the scripted controller
     holds its pelvis on the reference's heading (0.007 rad measured over 20 episodes), while turning
