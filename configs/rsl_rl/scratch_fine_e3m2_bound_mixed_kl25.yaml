@@ -4,8 +4,8 @@
 # updates still lower the falls, or only slow the stage down.
 #   mkdir -p runs/rsl_scratch_fine_e3m2_bound_mixed_kl25 && cp runs/rsl_scratch_fine_e3m2_bound/curve.csv runs/rsl_scratch_fine_e3m2_bound_mixed_kl25/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_bound_mixed_kl25.yaml --resume runs/rsl_scratch_fine_e3m2_bound/final_model.pt
-# Started 2026-12-21 at 19:33 UTC, 79 min before its session ended: no result of it is claimed yet. If cut, continue
-# with --resume runs/rsl_scratch_fine_e3m2_bound_mixed_kl25/<last model_N.pt> --minutes <71 - (its wall_s - 2940.1)/60>.
+# Trained 2026-12-21 19:33-20:44 UTC, alone on the cores but for light checks in its first 12 min: 71.0 min, 13.5M
+# steps at 3,157 steps/s. Not yet evaluated: no result of it is claimed.
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
 max_iterations: 50000
