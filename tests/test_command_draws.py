@@ -21,8 +21,7 @@ def test_the_replayed_commands_are_the_envs() -> None:
     are picked by the replay for a first change before 5 s, so a replay that drew the interval before the command, or
     from the wrong generator, differs."""
     env = policy_vector_env("scripted", 1, parallel=False)
-    seeds = [s for s in range(500, 600) if schedule(env.core, s, 6.0)[1:2] and schedule(env.core, s, 6.0)[1][0] < 5.0]
-    seeds = seeds[:2]
+    seeds = [s for s in range(500, 600) if len(sc := schedule(env.core, s, 6.0)) > 1 and sc[1][0] < 5.0][:2]
     env.close()
     assert len(seeds) == 2
     env = policy_vector_env("scripted", 2, parallel=False)
