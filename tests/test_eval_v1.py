@@ -204,3 +204,17 @@ def test_breakdown_clipped_share_counts_actions_beyond_the_bound() -> None:
     policy = str(Path(__file__).resolve().parents[1] / "agents" / "pretrained" / "rsl_scratch_fine_e3m2_mixed.pt")
     rows = breakdown(policy, episodes=2, seed=500, seconds=4.0)
     assert 0.4 < rows[0]["clipped"] < 0.95, rows[0]
+
+
+def test_default_policies_are_shipped_checkpoints_with_their_run_configs() -> None:
+    """``rh1 eval``'s defaults name checkpoints that are in agents/pretrained, each with the run config beside it
+    that sets the env it plays in; a renamed or missing file would drop it from the defaults without a word."""
+    from pathlib import Path
+
+    from agents.eval_v1 import DEFAULT_POLICIES, SHIPPED
+
+    learned = [Path(p) for p in DEFAULT_POLICIES[2:]]
+    assert DEFAULT_POLICIES[:2] == ["scripted", "zero"]
+    assert sorted(p.stem for p in learned) == sorted(SHIPPED)
+    for p in learned:
+        assert p.parent.name == "pretrained" and p.is_file() and p.with_suffix(".yaml").is_file(), p

@@ -5,7 +5,10 @@
 #   mkdir -p runs/rsl_scratch_fine_e3m2_bound_mixed_kl25 && cp runs/rsl_scratch_fine_e3m2_bound/curve.csv runs/rsl_scratch_fine_e3m2_bound_mixed_kl25/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_bound_mixed_kl25.yaml --resume runs/rsl_scratch_fine_e3m2_bound/final_model.pt
 # Trained 2026-12-21 19:33-20:44 UTC, alone on the cores but for light checks in its first 12 min: 71.0 min, 13.5M
-# steps at 3,157 steps/s. Not yet evaluated: no result of it is claimed.
+# steps at 3,157 steps/s, 120.0 min (7200.2 s) and 42.9M steps with stage 1. The final checkpoint, chosen on tuning
+# seeds 500-699 among it and 9500 and 9900 (fixed before looking; only it fell in <= 5 % on both simulators), held out
+# (seeds 11000-11199): 1.5 % falls on ours and 2.5 % on MuJoCo at 0.0437 / 0.0440 m/s. Shipped as
+# agents/pretrained/rsl_scratch_fine_e3m2_bound_mixed_kl25.pt (docs/sim2sim.md).
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
 max_iterations: 50000
