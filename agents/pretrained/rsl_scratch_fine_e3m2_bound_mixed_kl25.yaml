@@ -5,7 +5,8 @@
 # one (iteration 10471): 71.0 min into stage 2, 120.0 min of training in all (7200.2 s: the runner stops at the first
 # iteration past max_minutes, 0.2 s over the 2-hour budget), 42.9M env steps (13.5M in stage 2, an eighth on MuJoCo).
 # It was chosen among the final checkpoint and those nearest 50 and 60 minutes into stage 2 (9500, 9900; fixed before
-# looking) on tuning seeds 500-699 (docs/sim2sim.md), then played once on the held-out seeds 11000-11199.
+# looking) on tuning seeds 500-699 (docs/sim2sim.md), then played once on the held-out seeds 11000-11199 (1.5 % /
+# 2.5 % falls on ours / MuJoCo) and once on seeds 20000-20199, used for nothing before (1.5 % / 3.0 %).
 seed: 0
 n_envs: 128
 max_iterations: 50000

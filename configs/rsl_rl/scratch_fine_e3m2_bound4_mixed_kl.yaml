@@ -4,7 +4,11 @@
 # bound in stage 2 keeps the actions inside the range the PD targets were tuned for, and falls less.
 #   mkdir -p runs/rsl_scratch_fine_e3m2_bound4_mixed_kl && cp runs/rsl_scratch_fine_e3m2_bound/curve.csv runs/rsl_scratch_fine_e3m2_bound4_mixed_kl/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_bound4_mixed_kl.yaml --resume runs/rsl_scratch_fine_e3m2_bound/final_model.pt
-# Not yet trained.
+# As run (2026-12-21 21:14-22:26 UTC, alone on the cores): 71.0 min, 17.6M steps at 4,135 steps/s, 120.0 min and
+# 47.1M steps in all. Checkpoint 10300 (49.8 min into the stage), chosen on tuning seeds 500-699 among it, 10800 and
+# final (fixed before looking; none fell in <= 5 % on both simulators, 10300 the fewest), held out (seeds
+# 11000-11199): 6.0 % falls on ours and 9.5 % on MuJoCo at 0.0405 / 0.0396 m/s, 1,523 J/m. Not shipped
+# (docs/sim2sim.md): it spends 1,523 J/m against _kl25's 2,683 but falls more.
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
 max_iterations: 50000
