@@ -368,8 +368,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
         nargs="+",
         default=DEFAULT_POLICIES,
         help="controllers: scripted, scripted:GAINS, zero, rsl_rl .pt or SB3 .zip checkpoints "
-        "(default: scripted, zero and agents/pretrained/rsl_residual_e3m2.pt, "
-        "rsl_scratch_fine_e3m2_bound_mixed_kl25.pt)",
+        f"(default: scripted, zero and agents/pretrained/{', '.join(f'{p}.pt' for p in SHIPPED)})",
     )
     ap.add_argument("--episodes", type=int, default=200, help="episodes per controller and condition (default 200)")
     ap.add_argument("--seed", type=int, default=9000, help="seed of the first episode (default 9000, held out)")
