@@ -3,16 +3,16 @@ tuning and held-out seeds.
 
     python benchmarks/command_draws.py [--policy P] [--seeds 500 11000] [--episodes 200] [--seconds 20]
 
-Rh1Walk-v1 draws each robot's commands from its own generator, made at the reset from the robot's seed before
-anything else is drawn from it (``CommandCore.reset_robot``): a first command, then a new one every
-``command_interval`` (``draw_command``, which redraws the combinations the legs cannot reach). The commands of an
-episode therefore depend on its seed alone, not on the physics or the policy, and are replayed here without
-stepping the simulator. The replay is checked against the env's own first command for every seed (a mismatch is an
-error, not a number); against a whole 20 s scripted episode of seeds 500 and 11000 it gave the env's commands, each
-within 0.04 s of the time the env applied it. Per seed set it prints the time-weighted means of |vx|, |vy|, |ωz|
-and of the share of time at the zero command over the first ``--seconds``, the mean number of command changes, and
-the mean largest change of vx. The policy sets the env settings (``--policy``, default the scripted controller's: the
-v1 defaults).
+Rh1Walk-v1 draws each robot's commands from its own generator, made at the reset from the robot's seed before anything
+else is drawn from it (``CommandCore.reset_robot``): a first command, then a new one every ``command_interval``, each
+drawn with its duration by ``CommandCore.next_command`` (whose ``draw_command`` redraws the combinations the legs
+cannot reach). The commands of an episode therefore depend on its seed alone, not on the physics or the policy, and
+are replayed here without stepping the simulator. The replay is checked against the env's own first command for every
+seed (a mismatch is an error, not a number); against a whole 20 s scripted episode of seeds 500 and 11000 it gave the
+env's commands, each within 0.04 s of the time the env applied it. Per seed set it prints the time-weighted means of
+|vx|, |vy|, |ωz| and of the share of time at the zero command over the first ``--seconds``, the mean number of command
+changes, and the mean largest change of vx. The policy sets the env settings (``--policy``, default the scripted
+controller's: the v1 defaults).
 """
 
 from __future__ import annotations
@@ -27,13 +27,13 @@ from agents.policies import policy_vector_env
 
 def schedule(core, seed: int, seconds: float) -> list[tuple[float, np.ndarray]]:
     """(start time, command) of each command that robot ``seed`` is given in its first ``seconds``, as
-    ``CommandCore.reset_robot`` and ``_commands_due`` draw them."""
-    cfg = core.config
+    ``CommandCore.reset_robot`` and ``_commands_due`` draw them (``CommandCore.next_command``)."""
     g = np.random.default_rng(seeding.np_random(seed)[0].integers(2**63))
-    out, t = [(0.0, core.draw_command(g))], g.uniform(*cfg.command_interval)
-    while t < seconds:
-        out.append((t, core.draw_command(g)))
-        t += g.uniform(*cfg.command_interval)
+    out, t = [], 0.0
+    while not out or t < seconds:
+        c, lasts = core.next_command(g)
+        out.append((t, c))
+        t += lasts
     return out
 
 

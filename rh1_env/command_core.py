@@ -202,6 +202,12 @@ class CommandCore:
                 continue
         raise EnvConfigError("commands: no reachable command found in 1000 draws; narrow the ranges")
 
+    def next_command(self, rng: np.random.Generator) -> tuple[Array, float]:
+        """A robot's next (command, seconds it lasts), drawn from its command generator ``rng`` in that order: the
+        one draw order of ``reset_robot`` and the redraws, which replays of an episode's commands use as well
+        (``benchmarks/command_draws.py``)."""
+        return self.draw_command(rng), float(rng.uniform(*self.config.command_interval))
+
     def set_command(self, command: Array, robots: NDArray | None = None, hold: bool = True) -> None:
         """Set (vx, vy, ωz) for every robot or for ``robots`` (validated); with ``hold`` it is kept until the
         next reset instead of being redrawn."""
@@ -218,11 +224,10 @@ class CommandCore:
         if self._soonest > self._tick:  # nothing due anywhere (the common case: one comparison)
             return
         due = np.flatnonzero((self.elapsed() >= self._next_cmd - 1e-9) & ~self.hold)
-        lo, hi = self.config.command_interval
         for i in due:
-            g = self._cmd_rng[i]
-            self.gen.set_command(self.draw_command(g), [int(i)])
-            self._next_cmd[i] += g.uniform(lo, hi)
+            c, lasts = self.next_command(self._cmd_rng[i])
+            self.gen.set_command(c, [int(i)])
+            self._next_cmd[i] += lasts
         self._update_soonest()
 
     def _update_soonest(self) -> None:
@@ -247,9 +252,8 @@ class CommandCore:
         self._cmd_rng[i] = np.random.default_rng(rng.integers(2**63))
         self._push_rng[i] = np.random.default_rng(rng.integers(2**63))
         if command is None:
-            c = self.draw_command(self._cmd_rng[i])
+            c, self._next_cmd[i] = self.next_command(self._cmd_rng[i])
             self.hold[i] = False
-            self._next_cmd[i] = self._cmd_rng[i].uniform(*cfg.command_interval)
         else:
             c = self.gen.validate_command(np.asarray(command, dtype=float), "options['command']")[0]
             self.hold[i] = True
