@@ -377,6 +377,31 @@ def _resume_curve(path: Path, iteration: int | None) -> tuple[float, int]:
     return (float(rows[-1]["wall_s"]), int(rows[-1]["env_steps"])) if rows else (0.0, 0)
 
 
+def saved_checkpoints(
+    run: str | Path, teacher: bool = False
+) -> tuple[dict[int, dict[str, str]], list[tuple[int, Path]]]:
+    """A run folder's ``curve.csv`` rows by iteration, and its saved ``model_<iteration>.pt`` files (with
+    ``teacher``, also a DAgger phase's students in ``teacher/``, :mod:`agents.teacher`) as (iteration, path) in
+    iteration order, only those with a curve row: a checkpoint's wall clock and env steps are its row's. The one
+    reader of checkpoints against the training clock, for ``benchmarks/pick_checkpoint.py`` and
+    ``benchmarks/time_to_goal.py``. ValueError naming the run if the curve is missing or empty, or no checkpoint
+    has a row."""
+    run = Path(run)
+    curve = run / "curve.csv"
+    if not curve.is_file():
+        raise ValueError(f"{run}: no curve.csv")
+    with open(curve, newline="") as fh:
+        rows = {int(r["iteration"]): r for r in csv.DictReader(fh)}
+    if not rows:
+        raise ValueError(f"{curve} has no rows")
+    files = [*run.glob("model_*.pt"), *(run.glob("teacher/model_*.pt") if teacher else ())]
+    saved = sorted((int(p.stem[6:]), p) for p in files if p.stem[6:].isdigit())
+    saved = [(it, p) for it, p in saved if it in rows]
+    if not saved:
+        raise ValueError(f"{run}: no model_<iteration>.pt whose iteration is in curve.csv")
+    return rows, saved
+
+
 def train(
     config: str | Path | dict | None = None,
     name: str | None = None,

@@ -23,6 +23,10 @@ import json
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from agents.train_rsl import saved_checkpoints
+
 
 def stage_start_s(value: str) -> float:
     """``--stage-start``: a number of seconds, or a run folder whose ``curve.csv`` ends where the stage began."""
@@ -47,16 +51,11 @@ def candidates(run: str | Path, start_s: float, minutes: tuple[float, ...] = (50
     final = run / "final_model.pt"
     if not final.is_file():
         raise ValueError(f"{run}: no final_model.pt")
-    with open(run / "curve.csv") as fh:
-        wall = {int(r["iteration"]): float(r["wall_s"]) for r in csv.DictReader(fh)}
-    saved = sorted(int(p.stem.split("_")[1]) for p in run.glob("model_*.pt"))
-    saved = [i for i in saved if i in wall]
-    if not saved:
-        raise ValueError(f"{run}: no model_<iteration>.pt with a row in curve.csv")
+    rows, saved = saved_checkpoints(run)
     out = [final]
     for m in minutes:
-        it = min(saved, key=lambda i: abs(wall[i] - start_s - 60.0 * m))
-        out.append(run / f"model_{it}.pt")
+        _, path = min(saved, key=lambda s: abs(float(rows[s[0]]["wall_s"]) - start_s - 60.0 * m))
+        out.append(path)
     return out
 
 

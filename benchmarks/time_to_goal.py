@@ -23,29 +23,19 @@ from __future__ import annotations
 
 import argparse
 import csv
-import re
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from agents.train_rsl import saved_checkpoints
+
 
 def checkpoints_at_marks(run: Path, every: float) -> list[tuple[float, int, int, Path]]:
     """(mark minutes, iteration, env steps, checkpoint) for each mark of ``run``'s training time."""
-    with open(run / "curve.csv") as fh:
-        rows = list(csv.DictReader(fh))
-    if not rows:
-        raise ValueError(f"{run}/curve.csv has no rows")
-    wall = {int(r["iteration"]): float(r["wall_s"]) for r in rows}
-    steps = {int(r["iteration"]): int(float(r["env_steps"])) for r in rows}
-    saved = sorted(
-        (int(m.group(1)), p)
-        for p in (*run.glob("model_*.pt"), *run.glob("teacher/model_*.pt"))  # teacher/: a DAgger phase's students
-        if (m := re.fullmatch(r"model_(\d+)\.pt", p.name))
-    )
-    saved = [(it, p) for it, p in saved if it in wall]
-    if not saved:
-        raise ValueError(f"{run}: no model_<iteration>.pt whose iteration is in curve.csv")
+    rows, saved = saved_checkpoints(run, teacher=True)
+    wall = {it: float(r["wall_s"]) for it, r in rows.items()}
+    steps = {it: int(float(r["env_steps"])) for it, r in rows.items()}
     end = max(wall.values()) / 60.0
     marks, m = [], every
     while m <= end + 1e-9:

@@ -12,7 +12,7 @@ import yaml
 
 pytest.importorskip("rsl_rl")
 
-from agents.train_rsl import RslRlPolicy, load_config, train
+from agents.train_rsl import RslRlPolicy, load_config, saved_checkpoints, train
 from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.rsl_rl_env import PRIVILEGED_SIZE, ConcatVecEnv, RslRlVecEnv, group_sim_config, make_groups, make_mixed
 
@@ -94,6 +94,37 @@ def test_a_few_iterations_checkpoint_resume_and_the_policy_acts(tmp_path) -> Non
     a = pol(np.zeros((5, 105)))
     assert a.shape == (5, 21) and np.all(np.isfinite(a))
     np.testing.assert_allclose(pol(np.zeros(105)), a[0], atol=1e-5)  # one row vs a batch: float32 products
+
+
+def test_saved_checkpoints_are_those_with_a_curve_row(tmp_path) -> None:
+    """The checkpoints the benchmarks play against the training clock: by iteration (9 before 100, not by name),
+    only those with a ``curve.csv`` row, a DAgger phase's ``teacher/`` students only when asked; a missing or empty
+    curve and a run without a usable checkpoint are named."""
+    run = tmp_path / "r"
+    with pytest.raises(ValueError, match=r"r: no curve\.csv"):
+        saved_checkpoints(run)
+    (run / "teacher").mkdir(parents=True)
+    (run / "curve.csv").write_text("iteration,wall_s,env_steps,mean_return,mean_length,fell,episodes\n")
+    with pytest.raises(ValueError, match="has no rows"):
+        saved_checkpoints(run)
+    (run / "curve.csv").write_text(
+        "iteration,wall_s,env_steps,mean_return,mean_length,fell,episodes\n"
+        + "".join(f"{i},{i * 0.5},{i * 64},,,,0\n" for i in (5, 9, 100))
+    )
+    for name in ("model_100.pt", "model_9.pt", "model_7.pt", "model_best.pt", "teacher/model_5.pt"):
+        (run / name).touch()
+    rows, saved = saved_checkpoints(run)
+    assert [(it, p.name) for it, p in saved] == [(9, "model_9.pt"), (100, "model_100.pt")]  # 7 has no row
+    assert float(rows[100]["wall_s"]) == 50.0 and int(rows[9]["env_steps"]) == 576
+    assert [(it, p.parent.name) for it, p in saved_checkpoints(run, teacher=True)[1]] == [
+        (5, "teacher"),
+        (9, "r"),
+        (100, "r"),
+    ]
+    for name in ("model_100.pt", "model_9.pt"):
+        (run / name).unlink()
+    with pytest.raises(ValueError, match=r"r: no model_<iteration>\.pt whose iteration is in curve\.csv"):
+        saved_checkpoints(run)
 
 
 def test_minutes_overrides_max_minutes(tmp_path) -> None:
