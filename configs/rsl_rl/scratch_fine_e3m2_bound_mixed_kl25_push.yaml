@@ -4,7 +4,10 @@
 # at 18 N.s; its stage 2 saw no pushes. This asks whether pushes in stage 2 lower those, with item 1's goal kept.
 #   mkdir -p runs/rsl_scratch_fine_e3m2_bound_mixed_kl25_push && cp runs/rsl_scratch_fine_e3m2_bound/curve.csv runs/rsl_scratch_fine_e3m2_bound_mixed_kl25_push/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_bound_mixed_kl25_push.yaml --resume runs/rsl_scratch_fine_e3m2_bound/final_model.pt
-# Started 2026-12-21 at a session's end; not yet finished: no result of it is claimed.
+# Result (2026-12-21/22, 71.0 min, 17.8M steps, in two sittings: resumed from model_9600.pt with --minutes 29.43;
+# not shipped; docs/sim2sim.md): no checkpoint met <= 5 % on both simulators on the tuning seeds (final 26.5 / 28.0 %,
+# 10200 4.5 / 9.0 %, 10900 16.0 / 15.0 %); 10200, held out, 4.5 % / 6.5 % falls on ours / MuJoCo at 0.0456 / 0.0462 m/s,
+# 7.0 % under 8-12 N.s pushes and 7 / 10 / 20 / 40 / 57 % from 6 to 22 N.s: it recovers no better than the push-free run.
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
 max_iterations: 50000
