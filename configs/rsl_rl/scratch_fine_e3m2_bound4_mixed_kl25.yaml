@@ -8,7 +8,10 @@
 # on tuning seeds 500-699, the pick played once on 11000-11199.
 #   mkdir -p runs/rsl_scratch_fine_e3m2_bound4_mixed_kl25 && cp runs/rsl_scratch_fine_e3m2_bound/curve.csv runs/rsl_scratch_fine_e3m2_bound4_mixed_kl25/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_bound4_mixed_kl25.yaml --resume runs/rsl_scratch_fine_e3m2_bound/final_model.pt
-# Not yet trained: no result of it is claimed.
+# Partly trained (2026-12-22 01:38-02:02 UTC): stopped by hand at 22.7 of its 71 min (model_8200.pt, 4.15M steps),
+# when the machine slowed threefold (rsl_rl's learning time per iteration 0.11 -> 0.45-0.54 s); resume with
+#   rh1 train … --resume runs/rsl_scratch_fine_e3m2_bound4_mixed_kl25/model_8200.pt --minutes 48.29
+# No result of it is claimed.
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
 max_iterations: 50000
