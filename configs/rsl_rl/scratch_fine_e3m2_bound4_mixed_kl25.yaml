@@ -11,6 +11,8 @@
 # Partly trained (2026-12-22 01:38-02:02 UTC): stopped by hand at 22.7 of its 71 min (model_8200.pt, 4.15M steps),
 # when the machine slowed threefold (rsl_rl's learning time per iteration 0.11 -> 0.45-0.54 s); resume with
 #   rh1 train … --resume runs/rsl_scratch_fine_e3m2_bound4_mixed_kl25/model_8200.pt --minutes 48.29
+# which was done at 02:05 until the session's end stopped it again: resume from the last model_<it>.pt with
+# --minutes 71 - (its curve.csv wall_s - 2940.1) / 60.
 # No result of it is claimed.
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
