@@ -1,6 +1,6 @@
 """Why a policy does or does not transfer to the MuJoCo backend: the measurements behind ``docs/sim2sim.md``.
 
-    python benchmarks/sim2sim_transfer.py [--policy agents/pretrained/rsl_scratch.pt] [--episodes 10]
+    python benchmarks/sim2sim_transfer.py [--policy runs/retired/rsl_scratch.pt] [--episodes 10]
 
 1. **Outcome under one change at a time** (falls of ``--episodes`` 10 s episodes, seeds 9000…): each
    simulator at 1, 0.5 and 0.25 ms; MuJoCo with a stiffer/softer floor, more friction, softer friction rows
@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -200,7 +201,9 @@ def fall_times(spec: str, backends: list[str], seed: int, n: int, batch: int = 5
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--policy", default="agents/pretrained/rsl_scratch.pt")
+    ap.add_argument(
+        "--policy", default="runs/retired/rsl_scratch.pt", help="default: the retired 1 ms stage 1 the tables are of"
+    )
     ap.add_argument("--episodes", type=int, default=10)
     ap.add_argument(
         "--backend",
@@ -218,6 +221,9 @@ def main() -> None:
     )
     args = ap.parse_args()
     P, n = args.policy, args.episodes
+    if not Path(P).is_file():
+        hint = " (a retired policy: the README's 'Sim-to-sim on MuJoCo' restores it from git)" if "retired" in P else ""
+        ap.error(f"--policy {P}: no such checkpoint{hint}")
     if args.fall_times is not None:
         print(f"{P}: falls of {n} commanded 20 s episodes, seeds {args.fall_times}–{args.fall_times + n - 1}")
         fall_times(P, args.backend, args.fall_times, n)

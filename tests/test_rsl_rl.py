@@ -310,13 +310,14 @@ def test_a_policy_carries_its_simulator_settings(tmp_path) -> None:
 
 
 def test_a_policy_plays_under_other_rewards_but_not_other_actions() -> None:
-    """The shipped 2-hour policy trained under its own reward weights: the env it plays in may reward
+    """The shipped from-scratch policy trained under its own reward weights: the env it plays in may reward
     differently (evaluation does not read rewards), but a different action scale is refused, named."""
     from pathlib import Path
 
     from agents.policies import make_policy, policy_env_kwargs
 
-    spec = str(Path(__file__).resolve().parents[1] / "agents" / "pretrained" / "rsl_scratch_2h.pt")
+    pretrained = Path(__file__).resolve().parents[1] / "agents" / "pretrained"
+    spec = str(pretrained / "rsl_scratch_fine_e3m2_bound_mixed_kl25.pt")
     kwargs = policy_env_kwargs(spec)
     assert "reward_weights" not in kwargs and kwargs["action_mode"] == "pose"
     env = Rh1WalkV1VectorEnv(2, parallel=False, **kwargs)

@@ -5,7 +5,7 @@
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_smooth.yaml --resume runs/rsl_scratch_fine_e3m2/final_model.pt
 # Run in two sittings (--minutes 24, then --resume runs/rsl_scratch_fine_e3m2_smooth/final_model.pt --minutes 47): 71.0
 # minutes, 25.7M steps at 6,015 and 6,044 steps/s (44.2M in the 2 hours); 0.020 of the ended training episodes fell over
-# the last 200 iterations. Its final checkpoint is agents/pretrained/rsl_scratch_fine_e3m2.pt: held out (seeds
+# the last 200 iterations. Its final checkpoint is runs/retired/rsl_scratch_fine_e3m2.pt: held out (seeds
 # 11000-11199, commands) 1.0 % falls on ours at 0.0505 m/s, 5.5 % on MuJoCo at 0.057 m/s (docs/sim2sim.md).
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)

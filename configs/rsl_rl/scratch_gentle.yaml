@@ -9,7 +9,7 @@
 # Result (docs/sim2sim.md): the penalised quantities fell, but it does not transfer (MuJoCo 9 / 10 falls) and
 # falls more on ours than rsl_scratch_smooth; stopped after 33 of its 71 minutes, not shipped.
 #   mkdir -p runs/rsl_scratch_gentle && cp docs/curves/rsl_scratch.csv runs/rsl_scratch_gentle/curve.csv
-#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_gentle.yaml --resume agents/pretrained/rsl_scratch.pt
+#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_gentle.yaml --resume runs/retired/rsl_scratch.pt
 seed: 0
 n_envs: 64
 max_iterations: 50000

@@ -5,7 +5,7 @@
 # in 200 of 200 episodes on MuJoCo; on MuJoCo alone (scratch_mujoco.yaml) it got 2.9M samples in 71 minutes
 # and fell in 30 % (docs/sim2sim.md).
 #   mkdir -p runs/rsl_scratch_mixed && cp docs/curves/rsl_scratch.csv runs/rsl_scratch_mixed/curve.csv
-#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_mixed.yaml --resume agents/pretrained/rsl_scratch.pt
+#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_mixed.yaml --resume runs/retired/rsl_scratch.pt
 seed: 0
 n_envs: 64
 max_iterations: 50000

@@ -5,7 +5,7 @@
 # half the batch on MuJoCo reached 1.5 % after 11.5M in 273 minutes (docs/sim2sim.md). Since then the MuJoCo
 # backend is about 1.5x faster, so a half batch gives this stage more MuJoCo samples in the same 71 minutes.
 #   mkdir -p runs/rsl_scratch_mixed_half && cp docs/curves/rsl_scratch.csv runs/rsl_scratch_mixed_half/curve.csv
-#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_mixed_half.yaml --resume agents/pretrained/rsl_scratch.pt
+#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_mixed_half.yaml --resume runs/retired/rsl_scratch.pt
 # Result (not shipped): 6.7M steps, 3.3M on MuJoCo (no more than scratch_mixed.yaml's: the MuJoCo robots set the pace);
 # held out 2.0 % falls on ours, 49 % on MuJoCo, 0.057 m/s; worse than rsl_scratch_mixed on both (docs/sim2sim.md).
 seed: 0

@@ -6,7 +6,7 @@
 # 36x slower than ours on 2 cores (~900 env steps/s), so the 71 minutes held 2.9M samples (ours: 27M in
 # scratch_smooth's stage).
 #   mkdir -p runs/rsl_scratch_mujoco && cp docs/curves/rsl_scratch.csv runs/rsl_scratch_mujoco/curve.csv
-#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_mujoco.yaml --resume agents/pretrained/rsl_scratch.pt
+#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_mujoco.yaml --resume runs/retired/rsl_scratch.pt
 # Result (docs/sim2sim.md, not shipped): 71 min (2.9M steps, 691 steps/s), then --resume … --minutes 45 (2.3M);
 # held out (seeds 11000-11199) 3.0 % falls on ours, 17.0 % on MuJoCo (the 49-min start: 4.0 % and 100 %).
 seed: 0

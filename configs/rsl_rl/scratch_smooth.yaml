@@ -6,7 +6,7 @@
 #  - the regularisers of legged_gym / humanoid-gym against the stamping gait that does not transfer to
 #    MuJoCo (docs/sim2sim.md): action rate, joint angles in the stops, sliding loaded soles, a 5x torque term.
 #   mkdir -p runs/rsl_scratch_smooth && cp docs/curves/rsl_scratch.csv runs/rsl_scratch_smooth/curve.csv
-#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_smooth.yaml --resume agents/pretrained/rsl_scratch.pt
+#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_smooth.yaml --resume runs/retired/rsl_scratch.pt
 seed: 0
 n_envs: 64
 max_iterations: 50000

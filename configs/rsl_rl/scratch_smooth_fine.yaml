@@ -5,7 +5,7 @@
 # of ours is converged and near MuJoCo's (python benchmarks/sim2sim_transfer.py --convergence). scratch_fine ran
 # both stages at 0.5 ms (31.6M samples in 2 h against rsl_scratch_smooth's 49.6M); here stage 1 keeps the 1 ms speed.
 #   mkdir -p runs/rsl_scratch_smooth_fine && cp docs/curves/rsl_scratch.csv runs/rsl_scratch_smooth_fine/curve.csv
-#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_smooth_fine.yaml --resume agents/pretrained/rsl_scratch.pt
+#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_smooth_fine.yaml --resume runs/retired/rsl_scratch.pt
 # As run (2026-12-21, alone on the cores): 71.0 min, 14.9M steps at 3,508 steps/s (120.0 min, 37.5M in all); 0.14 of
 # the ended training episodes fell over its last 200 iterations, but on tuning seeds 500-599 the final checkpoint fell
 # in 59 / 84 % (ours / MuJoCo), model_16200 in 58 / 80 %, model_17200 in 23 / 55 % (scratch_fine: 8 / 15 %). Worse than

@@ -3,9 +3,9 @@
 # kernels (σ_velocity 0.25 m/s: an error of 0.07 m/s still earns 92 % of the term); stage 2 sharpens the
 # tracking (σ_velocity 0.1 m/s: 0.07 m/s earns 61 %) and weighs it double. Everything else is scratch.yaml's.
 #   cp docs/curves/rsl_scratch.csv runs/rsl_scratch_stage2/curve.csv   # the wall-clock adds up over stages
-#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_stage2.yaml --resume agents/pretrained/rsl_scratch.pt
+#   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_stage2.yaml --resume runs/retired/rsl_scratch.pt
 # max_minutes is what is left of the 2-hour budget after stage 1's 49 minutes.
-# Result (agents/pretrained/rsl_scratch_2h.pt, docs/baselines.md): fewer falls than stage 1 (2.5 % against
+# Result (runs/retired/rsl_scratch_2h.pt, docs/baselines.md): fewer falls than stage 1 (2.5 % against
 # 4.0 % on the held-out seeds) but no better velocity tracking (0.076 against 0.070 m/s).
 seed: 0
 n_envs: 64
