@@ -2,7 +2,7 @@
 under pushes and on random floors, and a push-recovery table.
 
     rh1 eval --episodes 200 --seed 11000   # scripted, zero and the shipped rsl_residual_e3m2.pt and
-                                           # rsl_scratch_fine_e3m2_bound_mixed_kl25.pt
+                                           # rsl_scratch_fine_e3m2_bound4_mixed_kl25.pt
     rh1 eval --policy scripted --conditions pushes --push-levels 6 10 14 18 22 --episodes 100
 
 Controllers (``--policy``, several): ``scripted`` (the ZMP stabiliser, ``scripted:GAINS`` with other
@@ -53,7 +53,7 @@ from rh1_env.gait.online import RING
 PUSHES = {"push_impulse": (8.0, 12.0), "push_interval": (2.0, 4.0)}
 PRETRAINED = sorted(str(p) for p in (Path(__file__).resolve().parent / "pretrained").glob("rsl_*.pt"))
 # the pretrained policies rh1 eval plays by default
-SHIPPED = ("rsl_residual_e3m2", "rsl_scratch_fine_e3m2_bound_mixed_kl25")
+SHIPPED = ("rsl_residual_e3m2", "rsl_scratch_fine_e3m2_bound4_mixed_kl25")
 DEFAULT_POLICIES = ["scripted", "zero", *(p for p in PRETRAINED if Path(p).stem in SHIPPED)]
 FLOOR = {"stiffness": (5.0e4, 2.0e5), "damping": (50.0, 200.0), "friction": (0.5, 1.0)}
 

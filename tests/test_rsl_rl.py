@@ -310,7 +310,7 @@ def test_a_policy_carries_its_simulator_settings(tmp_path) -> None:
 
 
 def test_a_policy_plays_under_other_rewards_but_not_other_actions() -> None:
-    """The shipped from-scratch policy trained under its own reward weights: the env it plays in may reward
+    """A shipped from-scratch policy trained under its own reward weights: the env it plays in may reward
     differently (evaluation does not read rewards), but a different action scale is refused, named."""
     from pathlib import Path
 

@@ -8,12 +8,15 @@
 # on tuning seeds 500-699, the pick played once on 11000-11199.
 #   mkdir -p runs/rsl_scratch_fine_e3m2_bound4_mixed_kl25 && cp runs/rsl_scratch_fine_e3m2_bound/curve.csv runs/rsl_scratch_fine_e3m2_bound4_mixed_kl25/
 #   rh1 train --trainer rsl_rl --config configs/rsl_rl/scratch_fine_e3m2_bound4_mixed_kl25.yaml --resume runs/rsl_scratch_fine_e3m2_bound/final_model.pt
-# Partly trained (2026-12-22 01:38-02:02 UTC): stopped by hand at 22.7 of its 71 min (model_8200.pt, 4.15M steps),
+# Trained in three sittings. 2026-12-22 01:38-02:02 UTC: stopped by hand at 22.7 of its 71 min (model_8200.pt, 4.15M steps),
 # when the machine slowed threefold (rsl_rl's learning time per iteration 0.11 -> 0.45-0.54 s); resume with
 #   rh1 train … --resume runs/rsl_scratch_fine_e3m2_bound4_mixed_kl25/model_8200.pt --minutes 48.29
-# which was done at 02:05 until the session's end stopped it again: resume from the last model_<it>.pt with
-# --minutes 71 - (its curve.csv wall_s - 2940.1) / 60.
-# No result of it is claimed.
+# which was done at 02:05 until the session's end stopped it again; resumed from model_10100.pt with --minutes 10.456
+# (71 - (its curve.csv wall_s - 2940.1) / 60) at 02:47. 71.0 min, 14.5M steps in the stage; 120.0 min in all
+# (7200.7 s), 43.9M steps.
+# Result (agents/pretrained/rsl_scratch_fine_e3m2_bound4_mixed_kl25.pt, docs/sim2sim.md): the rule picked the final
+# checkpoint (tuning 0 / 1 falls of 200 on ours / MuJoCo; the average of the last 5: 2 / 3); held out (11000-11199)
+# 0 % / 1.0 % at 0.041 / 0.040 m/s and 1,890 J/m; on seeds 30000-30199, used for nothing before, 0 % / 0 %.
 seed: 0
 n_envs: 128                    # as scratch_fine_e3m2.yaml's stage 1 (scratch_fine_smooth: 64)
 max_iterations: 50000
