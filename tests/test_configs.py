@@ -26,8 +26,8 @@ POLICY_LOADERS = {".pt": train_rsl.load_config, ".zip": train_ppo.load_config}
 
 
 def test_there_are_configs_to_check():
-    """The globs find the configs (nine shipped policies since the 2026-12-22 retirement, docs/baselines.md), and
-    every shipped policy file has its run config beside it, so each is checked below."""
+    """The globs find the configs (at least the nine policies left after the 2026-12-22 retirement,
+    docs/baselines.md), and every shipped policy file has its run config beside it, so each is checked below."""
     policies = sorted(p for s in POLICY_LOADERS for p in (REPO / "agents" / "pretrained").glob(f"*{s}"))
     assert len(RUN_CONFIGS) >= 20 and len(PRETRAINED) >= 9, (len(RUN_CONFIGS), len(PRETRAINED))
     assert sorted(p.with_suffix(".yaml") for p in policies) == PRETRAINED
