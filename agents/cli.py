@@ -209,8 +209,9 @@ def build_parser() -> argparse.ArgumentParser:
     d.set_defaults(run=_demo)
     v = sub.add_parser(
         "view",
-        help="replay a policy on Rh1Walk-v0 to Rerun",
-        description="Run seeded Rh1Walk-v0 episodes of a policy and record each to Rerun.",
+        help="replay a policy on Rh1Walk-v1 (or v0) to Rerun",
+        description="Run seeded Rh1Walk-v1 (or, with --env v0, Rh1Walk-v0) episodes of a policy and record each to "
+        "Rerun.",
     )
     v.add_argument(
         "--policy",
