@@ -95,8 +95,9 @@ def _demo_commands(args: argparse.Namespace) -> int:
     steps = round(args.seconds * 50)
     env = gym.make("Rh1Walk-v1", max_episode_steps=steps + 1)
     env.unwrapped.core.footsteps_in_info = True
-    rec = EnvRecording(out / "episode.rrd" if args.sink == "file" else None, sink=args.sink,
-                       contact_points=args.contact_points)
+    rec = EnvRecording(
+        out / "episode.rrd" if args.sink == "file" else None, sink=args.sink, contact_points=args.contact_points
+    )
     policy = ScriptedPolicy(env)
     schedule = [(round(t0 * 50), c) for t0, *c in DEMO_SCHEDULE]
     obs, info = env.reset(seed=args.seed, options={"command": schedule[0][1]})
@@ -125,8 +126,10 @@ def _demo_commands(args: argparse.Namespace) -> int:
     plot_velocity(log, out / "velocity.png")
     q = env.unwrapped.core.sim.q[0]
     status = f"FELL at {log['t'][-1]:.1f} s" if fell else "no fall"
-    print(f"scripted policy on Rh1Walk-v1, command schedule (forward, turn, side-step, stop, walk again): "
-          f"{status}, at x = {q[0]:.2f} m, y = {q[1]:.2f} m")
+    print(
+        f"scripted policy on Rh1Walk-v1, command schedule (forward, turn, side-step, stop, walk again): "
+        f"{status}, at x = {q[0]:.2f} m, y = {q[1]:.2f} m"
+    )
     print(f"  {log['t'][-1]:.1f} s simulated in {wall:.2f} s; figure: {out / 'velocity.png'}")
     if args.sink == "file":
         where = rec.written[-1]
@@ -196,8 +199,11 @@ def build_parser() -> argparse.ArgumentParser:
         "Rh1Walk-v1 with the scripted policy, or with --fixed-gait one ZMP preview-control gait with the scripted "
         "controller, and record it (headless by default).",
     )
-    d.add_argument("--fixed-gait", action="store_true",
-                   help="the scripted ZMP controller on one precomputed gait (v0) instead of the command schedule")
+    d.add_argument(
+        "--fixed-gait",
+        action="store_true",
+        help="the scripted ZMP controller on one precomputed gait (v0) instead of the command schedule",
+    )
     d.add_argument("--seconds", type=float, default=24.0, help="length of the command schedule (default 24 s)")
     d.add_argument("--seed", type=int, default=0, help="seed of the command demo's reset noise (default 0)")
     d.add_argument("--steps", type=int, default=20, help="--fixed-gait: number of steps (default 20)")
@@ -219,11 +225,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="zero (reference + PD), scripted (the ZMP stabiliser), random, an rsl_rl .pt or an SB3 .zip checkpoint, "
         "an RLlib checkpoint folder",
     )
-    v.add_argument("--env", choices=("v1", "v0"), default="v1",
-                   help="Rh1Walk-v1 (velocity commands, default) or Rh1Walk-v0 (one precomputed gait)")
+    v.add_argument(
+        "--env",
+        choices=("v1", "v0"),
+        default="v1",
+        help="Rh1Walk-v1 (velocity commands, default) or Rh1Walk-v0 (one precomputed gait)",
+    )
     v.add_argument("--episodes", type=int, default=1, help="number of episodes (default 1)")
-    v.add_argument("--backend", choices=("ours", "mujoco"), default="ours",
-                   help="the simulator: ours (default) or mujoco (pip install .[mujoco]; docs/sim2sim.md)")
+    v.add_argument(
+        "--backend",
+        choices=("ours", "mujoco"),
+        default="ours",
+        help="the simulator: ours (default) or mujoco (pip install .[mujoco]; docs/sim2sim.md)",
+    )
     v.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
     v.add_argument("--config", type=Path, default=None, help="env YAML (default configs/env.yaml)")
     v.add_argument("--out", type=Path, default=Path("runs/view"), help="output folder (default runs/view)")
@@ -236,22 +250,43 @@ def build_parser() -> argparse.ArgumentParser:
         "(configs/ppo/*.yaml, Rh1Walk-v0); the trainer follows the config's folder unless given. TensorBoard logs, "
         "checkpoints, --resume and a progress bar for both.",
     )
-    t.add_argument("--trainer", "--engine", dest="trainer", choices=("rsl_rl", "sb3", "rllib"), default=None,
-                   help="default: from the config's folder (configs/rsl_rl, configs/ppo: sb3, configs/rllib)")
-    t.add_argument("--config", type=Path, default=None,
-                   help="YAML (default configs/ppo/residual.yaml for sb3, configs/rsl_rl/scratch.yaml for rsl_rl)")
+    t.add_argument(
+        "--trainer",
+        "--engine",
+        dest="trainer",
+        choices=("rsl_rl", "sb3", "rllib"),
+        default=None,
+        help="default: from the config's folder (configs/rsl_rl, configs/ppo: sb3, configs/rllib)",
+    )
+    t.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        help="YAML (default configs/ppo/residual.yaml for sb3, configs/rsl_rl/scratch.yaml for rsl_rl)",
+    )
     t.add_argument("--name", default=None, help="run name: runs/<name>/ (default: the config's name)")
     t.add_argument("--out", type=Path, default=Path("runs"), help="parent folder of runs (default runs)")
     t.add_argument("--timesteps", type=int, default=None, help="sb3: override total_timesteps")
     t.add_argument("--iterations", type=int, default=None, help="rsl_rl, rllib: override max_iterations")
     t.add_argument("--seed", type=int, default=None, help="override seed")
-    t.add_argument("--minutes", type=float, default=None,
-                   help="rsl_rl: override max_minutes (this call's training time, e.g. a resumed run's extra time)")
-    t.add_argument("--resume", type=Path, default=None,
-                   help="continue from a checkpoint (.zip sb3, .pt rsl_rl, a checkpoint folder rllib)")
+    t.add_argument(
+        "--minutes",
+        type=float,
+        default=None,
+        help="rsl_rl: override max_minutes (this call's training time, e.g. a resumed run's extra time)",
+    )
+    t.add_argument(
+        "--resume",
+        type=Path,
+        default=None,
+        help="continue from a checkpoint (.zip sb3, .pt rsl_rl, a checkpoint folder rllib)",
+    )
     t.add_argument("--num-env-runners", type=int, default=None, help="rllib: override num_env_runners (Ray actors)")
-    t.add_argument("--address", default=None,
-                   help="rllib: the Ray cluster to join (auto: the one `ray start` made); default: start a local one")
+    t.add_argument(
+        "--address",
+        default=None,
+        help="rllib: the Ray cluster to join (auto: the one `ray start` made); default: start a local one",
+    )
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
     t.set_defaults(run=_train)
     e = sub.add_parser(
