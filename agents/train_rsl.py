@@ -566,8 +566,11 @@ def plot_curves(runs: dict[str, str | Path], out: str | Path, smooth: int = 20) 
 
 def run_config_path(checkpoint: str | Path) -> Path:
     """The run config of an rsl_rl checkpoint: ``<stem>.yaml`` beside it (a shipped policy), else the run's
-    ``config.yaml`` in its folder."""
+    ``config.yaml`` in its folder. FileNotFoundError naming the checkpoint if it is not there (before, a missing
+    checkpoint read as a missing config)."""
     p = Path(checkpoint)
+    if not p.is_file():
+        raise FileNotFoundError(f"{p}: no such checkpoint")
     for c in (p.with_suffix(".yaml"), p.parent / "config.yaml"):
         if c.exists():
             return c

@@ -62,3 +62,13 @@ def test_a_misspelled_field_is_refused(kind, tmp_path):
     bad.write_text(yaml.safe_dump(cfg))
     with pytest.raises(ValueError, match="sede"):
         LOADERS[kind](bad)
+
+
+def test_a_missing_checkpoint_is_named_as_such(tmp_path):
+    """A checkpoint path that is not there is reported as a missing checkpoint, not as a missing run config; a
+    checkpoint without a config beside it still names the config."""
+    with pytest.raises(FileNotFoundError, match=r"nope\.pt: no such checkpoint"):
+        train_rsl.run_config_path(tmp_path / "nope.pt")
+    (tmp_path / "alone.pt").write_bytes(b"")
+    with pytest.raises(FileNotFoundError, match="no run config"):
+        train_rsl.run_config_path(tmp_path / "alone.pt")
