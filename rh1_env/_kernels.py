@@ -23,6 +23,15 @@ def _rel(px: float, py: float, ox: float, oy: float, c: float, s: float):
 
 
 @njit(cache=True)
+def _wrap(x: float) -> float:
+    """x wrapped to (−π, π]; x itself when it lies within (no rounding). A relative yaw: the footsteps' headings
+    are unwrapped, the measured sole's is an atan2."""
+    if -math.pi < x <= math.pi:
+        return x
+    return x - 2.0 * math.pi * math.ceil((x - math.pi) / (2.0 * math.pi))
+
+
+@njit(cache=True)
 def unit_quaternion(st):
     """The pelvis quaternion (x, y, z, w) of a flat state, normalised."""
     x, y, z, w = st[3], st[4], st[5], st[6]
@@ -198,7 +207,7 @@ def observe_reward_kernel(
         o[60] = math.cos(2.0 * math.pi * ph)
         for a in range(2):
             o[61 + 3 * a], o[62 + 3 * a] = _rel(ref_steps[i, ki, a, 0], ref_steps[i, ki, a, 1], ox, oy, c, s)
-            o[63 + 3 * a] = ref_steps[i, ki, a, 2] - yaw
+            o[63 + 3 * a] = _wrap(ref_steps[i, ki, a, 2] - yaw)
         for a in range(ahead.shape[0]):
             ka = min(ki + ahead[a], T[i] - 1)
             o[67 + 2 * a], o[68 + 2 * a] = _rel(ref_com[i, ka, 0], ref_com[i, ka, 1], ox, oy, c, s)

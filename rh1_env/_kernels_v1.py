@@ -31,7 +31,7 @@ import math
 
 from numba import njit
 
-from ._kernels import _rel, body_observation, pelvis_and_stance, tracking_terms, unit_quaternion
+from ._kernels import _rel, _wrap, body_observation, pelvis_and_stance, tracking_terms, unit_quaternion
 
 CONTACT_FORCE_FREE = 1.5  # body weights per sole that the contact_force term leaves free (module doc)
 
@@ -108,7 +108,7 @@ def observe_reward_v1_kernel(
         o[60] = math.cos(2.0 * math.pi * ph)
         for a in range(2):
             o[61 + 3 * a], o[62 + 3 * a] = _rel(r_steps[i, ki, a, 0], r_steps[i, ki, a, 1], ox, oy, c, s)
-            o[63 + 3 * a] = r_steps[i, ki, a, 2] - yaw
+            o[63 + 3 * a] = _wrap(r_steps[i, ki, a, 2] - yaw)
         o[67] = cmd[i, 0]
         o[68] = cmd[i, 1]
         o[69] = cmd[i, 2]
@@ -122,15 +122,14 @@ def observe_reward_v1_kernel(
         o[82], o[83] = _rel(r_mbz[i, ki, 0], r_mbz[i, ki, 1], ox, oy, c, s)
         # measured velocity: COG over the control period, in the pelvis heading frame; yaw rate (world z)
         x, y, z, w = unit_quaternion(st)
-        r02 = 2.0 * (x * z + y * w)
-        r12 = 2.0 * (y * z - x * w)
         hy = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
         ch, sh = math.cos(hy), math.sin(hy)
         dvx = (m[0] - prev_com[i, 0]) / control_dt
         dvy = (m[1] - prev_com[i, 1]) / control_dt
         mvx = ch * dvx + sh * dvy
         mvy = -sh * dvx + ch * dvy
-        wz = r02 * st[nq + 3] + r12 * st[nq + 4] + r22 * st[nq + 5]
+        # ω_z = (R ω)_z = R[2, :] · ω, ω the pelvis angular velocity in the pelvis frame (v's free-flyer layout)
+        wz = r20 * st[nq + 3] + r21 * st[nq + 4] + r22 * st[nq + 5]
         velocity[i, 0] = mvx
         velocity[i, 1] = mvy
         velocity[i, 2] = wz

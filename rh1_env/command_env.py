@@ -38,7 +38,7 @@ move), so that a policy can change its steps, not only its joints; with ``step_a
 | 55–56 | zmp | measured ZMP relative to the stance sole (0 when airborne) |
 | 57–58 | foot_force | vertical floor force on the left, right foot / m g |
 | 59–60 | phase | sin, cos of the stride phase (0 while standing) |
-| 61–66 | next_steps | next two footsteps (x, y, yaw) relative to the stance sole, planned from the command |
+| 61–66 | next_steps | next two footsteps (x, y, yaw in (−π, π]) relative to the stance sole, from the command |
 | 67–69 | command | (vx, vy, ωz) commanded, heading frame |
 | 70–71 | ref_com | reference COG (x, y) now, stance frame |
 | 72–73 | ref_com_vel | reference COG velocity now, stance axes |
@@ -46,7 +46,8 @@ move), so that a policy can change its steps, not only its joints; with ``step_a
 | 82–83 | ref_zmp_motion | the ZMP the reference motion itself makes (multibody, its inverse dynamics), stance frame |
 | 84–104 | ref_joint_pos | reference joint angles now |
 
-The stance sole is the reference's support foot (in double support the next one; standing, the left).
+The stance sole is the reference's support foot (in double support the next one; standing with no step planned, the
+left; waiting through the start delay, the first single support's).
 
 ## Rewards
 

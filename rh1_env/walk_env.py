@@ -39,7 +39,7 @@ compiled calls, the reference targets advancing every 5 ms inside the step.
 | 55–56 | zmp | measured ZMP relative to the stance sole (0 when airborne) |
 | 57–58 | foot_force | vertical floor force on the left, right foot / m g |
 | 59–60 | phase | sin, cos of the stride phase |
-| 61–66 | next_steps | next two footsteps (x, y, yaw) relative to the stance sole |
+| 61–66 | next_steps | next two footsteps (x, y, yaw) relative to the stance sole (yaw wrapped to (−π, π]) |
 | 67–74 | ref_com_ahead | reference COG (x, y) now and at +0.1, +0.2, +0.4 s, stance frame |
 | 75–82 | ref_zmp_ahead | reference ZMP (x, y) now and at +0.1, +0.2, +0.4 s, stance frame |
 | 83–103 | ref_joint_pos | reference joint angles now |
@@ -53,11 +53,11 @@ field of ``configs/env.yaml``; each weighted term is in ``info["reward_<term>"]`
 
 | term | weight | value |
 |---|---|---|
-| zmp | 1.0 | exp(−‖p − p_ref‖² / 0.05²), p the measured ZMP (0.018 when airborne) |
+| zmp | 1.0 | exp(−‖p − p_ref‖² / 0.05²), p the measured ZMP (e⁻⁴ = 0.018 when airborne) |
 | com | 1.0 | exp(−‖c − c_ref‖² / 0.05²) |
 | joints | 0.5 | exp(−‖θ − θ_ref‖² / 0.5²) |
 | feet | 0.5 | exp(−Σ‖sole − sole_ref‖² / 0.05²) (horizontal) |
-| progress | 1.0 | COG displacement along the reference's, / the reference's (clipped to [−1, 1.5]) |
+| progress | 1.0 | horizontal COG step along the reference's / the reference's ([−1, 1.5]; 0 if it moves < 10 µm) |
 | alive | 1.0 | 1 per step until termination |
 | torque | 0.1 | −mean((τ / τ_max)²) |
 | energy | 0.01 | −Σ |τ θ̇| dt (J per step) |
