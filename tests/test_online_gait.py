@@ -12,7 +12,7 @@ from rh1_env.gait import GaitParams
 from rh1_env.gait.footsteps import convex_hull, foot_corners, points_in_convex_polygon
 from rh1_env.gait.ik import crouched_configuration
 from rh1_env.gait.legik import LegGeometry, legs_com, solve_legs
-from rh1_env.gait.online import OnlineGait
+from rh1_env.gait.online import RING, OnlineGait
 from rh1_env.gait.reference import generate_reference
 
 NAMES = ("com", "zmp", "cart_zmp", "feet", "contact", "q", "tau", "mb_zmp")
@@ -127,15 +127,89 @@ def test_feedforward_is_the_contact_consistent_inverse_dynamics(model) -> None:
     assert 0.005 < np.sqrt(np.mean(np.sum((mb[far] - out["zmp"][far]) ** 2, axis=1))) < 0.05  # ≈ 2 cm off the plan
 
 
-SCHEDULE = {
-    0: [0.19, 0.0, 0.0],
-    700: [0.19, 0.0, 0.3],
-    1400: [0.0, 0.1, 0.0],
-    2100: [0.0, 0.0, 0.0],
-    3000: [0.25, -0.05, -0.2],
-    3700: [-0.1, 0.0, 0.0],
-    4400: [0.0, 0.0, 0.0],
-}
+FWD, BACK, LEFT, RIGHT = (0.19, 0.0, 0.0), (-0.1, 0.0, 0.0), (0.0, 0.1, 0.0), (0.0, -0.1, 0.0)
+TURN, FWD_TURN, FAST, STOP = (0.1, 0.0, 0.3), (0.19, 0.0, 0.3), (0.25, -0.05, -0.2), (0.0, 0.0, 0.0)
+STEADY = {"FWD": FWD, "BACK": BACK, "LEFT": LEFT, "RIGHT": RIGHT, "TURN": TURN, "FWD_TURN": FWD_TURN, "FAST": FAST}
+COMMANDS = {**STEADY, "STOP": STOP}
+SCHEDULE = {0: FWD, 700: FWD_TURN, 1400: LEFT, 2100: STOP, 3000: FAST, 3700: BACK, 4400: STOP}
+ROUGH = ("com", "q", "sole", "sole_yaw", "sole_switch", "sole_yaw_switch", "tau")
+
+
+def walk(gen: OnlineGait, samples: int, changes: tuple[tuple[int, tuple], ...] = ()) -> dict[str, np.ndarray]:
+    """Samples 0 … samples−1 of robot 0 of a generator just reset, each command of ``changes`` (sample,
+    command) acting from its sample on (set when the frontier reaches it). Read in blocks through ``sample``
+    (robot 0 repeated), each sample once the consumer's present (frontier − lead) has reached it, as ``play``
+    reads them."""
+    names = ("com", "q", "feet", "contact", "tau")
+    out: dict[str, list] = {n: [] for n in names}
+    todo = sorted(changes)
+    read = 0
+    while read < samples:
+        if todo and int(gen.frontier[0]) == todo[0][0]:
+            gen.set_command(todo.pop(0)[1])
+        stop = read + RING // 2 + gen.lead  # stay within the ring
+        stop = min(stop, samples - 1 + gen.lead, todo[0][0] if todo else stop)
+        gen.advance(stop - int(gen.frontier[0]))
+        ks = np.arange(read, min(int(gen.frontier[0]) - gen.lead + 1, samples))
+        for n in names:
+            out[n].append(gen.sample(n, ks, np.zeros(len(ks), dtype=np.int64)).copy())
+        read += len(ks)
+    return {n: np.concatenate(v) for n, v in out.items()}
+
+
+def roughness(out: dict[str, np.ndarray], a: int, b: int) -> dict[str, float]:
+    """The largest sample-to-sample departures over samples a … b−1: a jump is a departure from the previous
+    samples' straight-line continuation, so the COG (x, y), the joint angles and the sole poses are measured
+    by their second differences (a smooth motion's is ~acceleration · dt²: COG ≤ 5e-5 m, joints ≤ 1.1e-3 rad;
+    the joints' first difference, up to 0.018 rad of ordinary joint speed, would hide a jump of that size);
+    the soles also by their first difference at the samples where a contact switches (lift-off, touch-down:
+    the swing profiles start and land with zero speed); the feed-forward torque by its first difference
+    (it has no smoothness of a higher order: the contact wrench is split linearly over a double support)."""
+    com, q, feet, on, tau = (out[n][a:b] for n in ("com", "q", "feet", "contact", "tau"))
+    switch = np.flatnonzero(np.any(np.diff(on, axis=0) != 0, axis=1))
+    step = np.abs(np.diff(feet, axis=0))[switch]
+    return {
+        "com": float(np.abs(np.diff(com[:, :2], 2, axis=0)).max()),
+        "q": float(np.abs(np.diff(q[:, 7:], 2, axis=0)).max()),
+        "sole": float(np.abs(np.diff(feet[..., :3], 2, axis=0)).max()),
+        "sole_yaw": float(np.abs(np.diff(feet[..., 3], 2, axis=0)).max()),
+        "sole_switch": float(step[..., :3].max(initial=0.0)),
+        "sole_yaw_switch": float(step[..., 3].max(initial=0.0)),
+        "tau": float(np.abs(np.diff(tau, axis=0)).max()),
+    }
+
+
+@pytest.fixture(scope="module")
+def steady(model) -> dict[str, dict[str, float]]:
+    """``roughness`` of steady walking under each constant command of STEADY (from 2.5 s, when the start has
+    settled, for 4.5 s: five steps, both feet's lift-offs and touch-downs at each phase of the feed-forward's
+    stride), and standing (zero)."""
+    out = {}
+    for name, command in STEADY.items():
+        gen = OnlineGait(1, GaitParams.from_yaml(), model, start_delay=0.8)
+        gen.reset(0, command=command)
+        out[name] = roughness(walk(gen, 1400), 500, 1400)
+    out["STOP"] = dict.fromkeys(ROUGH, 0.0)
+    return out
+
+
+# How far a command change may exceed steady walking under the commands before and after it. Stopping gets more:
+# while the command slews to zero the next planned step shrinks with it (L = vx T → 0), and at the sample it reaches
+# zero the plan switches to the half step (half the last committed step, module doc item 1): the planned
+# footstep jumps by up to 8 cm with no command change at that sample, and the preview answers it. Measured over
+# all change times within a step (every 5 ms, from 0.19, 0.25 and 0.3 m/s): COG 2.07×, feed-forward 2.58× the
+# steady figure; the other quantities and every other change stay within 1.35× (stop → walk: torque 1.84×).
+FACTOR = 2.0
+STOP_FACTOR = {"com": 3.0, "tau": 3.0}
+
+
+def assert_within_steady(rough: dict[str, float], steady: dict[str, dict[str, float]], before: str, after: str) -> None:
+    """Every ``roughness`` figure of a change before → after within FACTOR (STOP_FACTOR when stopping) of the
+    larger of the two commands' steady walking (exact zeros stay zero: a walk without a turn keeps yaw 0)."""
+    for name in ROUGH:
+        factor = STOP_FACTOR.get(name, FACTOR) if after == "STOP" else FACTOR
+        bound = factor * max(steady[before][name], steady[after][name])
+        assert rough[name] <= bound + 1e-12, f"{before} → {after}: {name} {rough[name]:.3g} > {bound:.3g}"
 
 
 @pytest.fixture(scope="module")
@@ -145,11 +219,16 @@ def scheduled(model):
     return play(gen, 5400, SCHEDULE), gen
 
 
-def test_command_changes_are_continuous_and_inside_the_support_polygon(scheduled) -> None:
+def test_command_changes_are_continuous_and_inside_the_support_polygon(scheduled, steady) -> None:
+    """Along SCHEDULE (from standing: turning, side-stepping, stopping, fast, backwards, stopping) the COG,
+    joints, soles and feed-forward stay within FACTOR of the steady walking of the commands involved (oracle: the
+    generator's own steady walking, ``steady``), and the cart-table ZMP inside the support polygon."""
     out, _ = scheduled
-    # a jump is a departure from the previous samples' straight-line continuation (second difference)
-    assert np.abs(np.diff(out["com"][:, :2], 2, axis=0)).max() < 1e-3
-    assert np.abs(np.diff(out["q"][:, 7:], 2, axis=0)).max() < 0.01
+    names = {v: k for k, v in COMMANDS.items()}
+    ks = sorted(SCHEDULE)
+    for j, (k0, k1) in enumerate(zip(ks, [*ks[1:], len(out["com"])], strict=True)):
+        before = "STOP" if j == 0 else names[SCHEDULE[ks[j - 1]]]
+        assert_within_steady(roughness(out, max(k0 - 2, 0), k1), steady, before, names[SCHEDULE[k0]])
     assert np.abs(np.diff(out["com"][:, :2], axis=0)).max() < 1.0 * 0.005  # no step faster than 1 m/s
     p = GaitParams.from_yaml()
     for k in range(len(out["com"])):
@@ -164,6 +243,30 @@ def test_command_changes_are_continuous_and_inside_the_support_polygon(scheduled
             )
         )
         assert points_in_convex_polygon(out["cart_zmp"][k][None], poly, 1e-9)[0], k
+
+
+CHAIN = ("FWD", "TURN", "FWD", "BACK", "LEFT", "RIGHT", "STOP", "FWD", "FAST", "STOP", "LEFT")
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_sudden_command_changes_at_random_times_stay_as_smooth_as_steady_walking(model, steady, seed) -> None:
+    """Sudden changes along CHAIN (forward → turn → forward → back → side steps left → right → stop → walk from
+    standing → fast → stop → side steps), each after two steps plus a random time within a step (so at a random
+    phase; a stop gets 4.5 s to come to standing): over each change's samples the COG, joint, sole-pose and
+    feed-forward figures of ``roughness`` stay within FACTOR (stopping: STOP_FACTOR) of the steady walking of the
+    commands before and after it (oracle: the generator's own steady walking, ``steady``, same code path)."""
+    rng = np.random.default_rng(seed)
+    p = GaitParams.from_yaml()
+    step = round((p.t_single + p.t_double) / p.dt)  # 170 samples
+    ks, k = [], 3 * step + int(rng.integers(step))
+    for after in CHAIN[1:]:
+        ks.append(k)
+        k += (900 if after == "STOP" else 2 * step) + int(rng.integers(step))
+    gen = OnlineGait(1, p, model, start_delay=0.8)
+    gen.reset(0, command=COMMANDS[CHAIN[0]])
+    out = walk(gen, k, tuple((kk, COMMANDS[c]) for kk, c in zip(ks, CHAIN[1:], strict=True)))
+    for j, (k0, k1) in enumerate(zip(ks, [*ks[1:], k], strict=True)):
+        assert_within_steady(roughness(out, k0 - 2, k1), steady, CHAIN[j], CHAIN[j + 1])
 
 
 def test_zero_command_stands_with_the_feet_together_then_walks_again(scheduled) -> None:
@@ -388,5 +491,5 @@ def test_a_large_step_offset_is_cut_to_the_step_limits(model) -> None:
         assert (advance / lmax) ** 2 + (side / smax) ** 2 <= 1.0 + 1e-9
         assert side >= -1e-9
     gen.advance(200)  # the IK reaches every sole (an out-of-reach sole raises)
-    with pytest.raises(ValueError, match="offset"):
+    with pytest.raises(ValueError, match="offset must be finite"):
         gen.set_step_offset([np.nan, 0.0])
