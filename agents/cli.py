@@ -17,6 +17,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from pathlib import Path
 
@@ -337,15 +338,48 @@ def _eval(args: argparse.Namespace) -> int:
     return mod.run_from_args(ap.parse_args(args.rest))
 
 
+def _one_line(exc: BaseException) -> str:
+    """An error as one line: an OS error as ``FILE: reason``, newlines folded."""
+    if isinstance(exc, OSError) and exc.filename is not None and exc.strerror:
+        return f"{exc.filename}: {exc.strerror}"
+    return " ".join(str(exc).split("\n"))
+
+
+def _close_bars() -> None:
+    """Close the progress bars still drawn, so that an error starts on its own line."""
+    from tqdm import tqdm
+
+    for bar in list(getattr(tqdm, "_instances", ())):
+        bar.close()
+
+
 def main(argv: list[str] | None = None) -> int:
+    """``rh1``. A bad input (a config field, a file, an option's value, a missing optional package) ends it
+    with one line on stderr, ``rh1 COMMAND: error: …``, and status 1, not a traceback (``RH1_TRACEBACK=1``
+    shows the traceback); argparse's own errors (usage, then one line) exit with status 2."""
     args, rest = build_parser().parse_known_args(argv)
     if args.command == "eval":
         args.rest = rest
     elif rest:
         build_parser().parse_args(argv)  # the usual error for unknown arguments
-    if getattr(args, "steps", 1) < 1 or getattr(args, "episodes", 1) < 1:
-        raise SystemExit("--steps and --episodes must be ≥ 1")
-    return args.run(args)
+    try:
+        for name in ("steps", "episodes"):
+            if getattr(args, name, 1) < 1:
+                raise SystemExit(f"--{name} must be ≥ 1, got {getattr(args, name)}")
+        if args.command == "demo" and not args.seconds > 0:
+            raise SystemExit(f"--seconds must be > 0, got {args.seconds:g}")
+        return args.run(args)
+    except SystemExit as exc:
+        if not isinstance(exc.code, str):
+            raise
+        _close_bars()
+        msg = exc.code if exc.code.startswith("rh1 ") else f"rh1 {args.command}: error: {_one_line(exc)}"
+        raise SystemExit(msg) from None
+    except (ValueError, OSError, ImportError) as exc:
+        if os.environ.get("RH1_TRACEBACK"):
+            raise
+        _close_bars()
+        raise SystemExit(f"rh1 {args.command}: error: {_one_line(exc)}") from None
 
 
 if __name__ == "__main__":

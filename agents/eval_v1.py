@@ -408,6 +408,8 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 def run_from_args(args: argparse.Namespace) -> int:
     if args.episodes < 1 or args.batch < 1:
         raise SystemExit("--episodes and --batch must be ≥ 1")
+    if not args.seconds > 0:
+        raise SystemExit(f"--seconds must be > 0, got {args.seconds:g}")
     try:
         controllers = labels(list(args.policy))
     except ValueError as e:

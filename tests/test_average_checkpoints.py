@@ -28,6 +28,9 @@ def _ckpt(w: float, var: float, count: int, it: int) -> dict:
 
 
 def test_the_actor_is_the_mean_and_the_rest_the_newest() -> None:
+    """Three hand-made checkpoints: the actor's float tensors are their means (worked by hand: weights 1, 2, 6
+    give 3; variances 1, 4, 16 give 7 and the std its root, not the mean std), the counter, the critic and the
+    iteration the newest's; a tensor of another shape or a missing key is refused, named."""
     out = average_actor([_ckpt(1.0, 1.0, 10, 1), _ckpt(2.0, 4.0, 20, 2), _ckpt(6.0, 16.0, 30, 3)])
     a = out["actor_state_dict"]
     torch.testing.assert_close(a["mlp.0.weight"], torch.full((2, 3), 3.0))
@@ -44,6 +47,9 @@ def test_the_actor_is_the_mean_and_the_rest_the_newest() -> None:
 
 
 def test_cli_averages_the_newest_saved_checkpoints(tmp_path: Path, capsys) -> None:
+    """The CLI takes the newest ``--last`` checkpoints by curve iteration (not by name; one without a curve row
+    skipped): weights 1 and 3 average to 2; config.yaml is copied beside; each bad input is argparse's error
+    (status 2) with its exact message."""
     run = tmp_path / "run"
     run.mkdir()
     (run / "curve.csv").write_text(CURVE + "".join(f"{i},{i},{i * 64},,,,0\n" for i in (5, 9, 100)))
@@ -57,18 +63,28 @@ def test_cli_averages_the_newest_saved_checkpoints(tmp_path: Path, capsys) -> No
     a = torch.load(out, weights_only=False)
     torch.testing.assert_close(a["actor_state_dict"]["mlp.0.weight"], torch.full((2, 3), 2.0))
     assert a["iter"] == 100 and (out.parent / "config.yaml").read_text() == "seed: 0\n"
+    txt = tmp_path / "a.txt"
     for args, err in (
-        (["--last", "4"], "has only 3 checkpoints"),
-        (["--last", "0"], "--last must be at least 1"),
-        (["--out", str(tmp_path / "a.txt")], "--out must name a .pt file"),
+        (["--last", "4"], f"--last 4: {run} has only 3 checkpoints with a curve.csv row"),
+        (["--last", "0"], "--last must be at least 1, got 0"),
+        (["--out", str(txt)], f"--out must name a .pt file, got {str(txt)!r}"),
     ):
-        with pytest.raises(SystemExit):
-            main([str(run), "--out", str(out), *args])
-        assert err in capsys.readouterr().err
+        assert _usage_error(capsys, [str(run), "--out", str(out), *args]) == err
     (run / "config.yaml").unlink()
-    with pytest.raises(SystemExit):
-        main([str(run), "--out", str(out)])
-    assert "no config.yaml" in capsys.readouterr().err
-    with pytest.raises(SystemExit):
-        main([str(tmp_path / "missing"), "--out", str(out)])
-    assert "no curve.csv" in capsys.readouterr().err
+    assert _usage_error(capsys, [str(run), "--out", str(out)]) == (
+        f"{run}: no config.yaml (the env settings its policies play on)"
+    )
+    assert (
+        _usage_error(capsys, [str(tmp_path / "missing"), "--out", str(out)]) == f"{tmp_path / 'missing'}: no curve.csv"
+    )
+
+
+def _usage_error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
+    """``main(argv)`` must stop with argparse's usage error (status 2): the message of its last line."""
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    last = capsys.readouterr().err.splitlines()[-1]
+    prog, sep, message = last.partition(": error: ")
+    assert sep and " " not in prog, last
+    return message

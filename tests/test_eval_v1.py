@@ -39,13 +39,35 @@ def test_fall_time_is_after_the_toppling_push() -> None:
     assert not calm["fell"][0] and np.isnan(calm["fall_s"][0])
 
 
-def test_cli_runs_and_rejects_bad_arguments(tmp_path) -> None:
+def test_cli_runs_and_rejects_bad_arguments(tmp_path, capsys) -> None:
+    """``rh1 eval`` writes one row per controller and condition (here one: zero on the default ``commands``)
+    holding the episodes asked for, whose falls are those of ``play`` on the same seeds (the default first seed
+    9000); an unknown policy and an unknown condition are refused with their exact one-line messages."""
+    import csv
+
     assert rh1(["eval", "--policy", "zero", "--episodes", "2", "--seconds", "1", "--out", str(tmp_path)]) == 0
-    assert (tmp_path / "results.csv").exists()
-    with pytest.raises(SystemExit):
+    with open(tmp_path / "results.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    direct = play("zero", [9000, 9001], seconds=1.0)
+    assert [(r["controller"], r["condition"], r["episodes"], r["seeds"]) for r in rows] == [
+        ("zero", "commands", "2", "9000–9001")
+    ]
+    assert int(rows[0]["falls"]) == int(direct["fell"].sum())
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as info:
         rh1(["eval", "--policy", "no_such_policy", "--episodes", "1", "--seconds", "1", "--out", str(tmp_path)])
-    with pytest.raises(SystemExit):
+    assert info.value.code == (
+        "rh1 eval: error: --policy: 'no_such_policy' is neither zero, scripted, scripted:GAINS, random nor an "
+        "existing checkpoint file"
+    )
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as info:
         rh1(["eval", "--conditions", "moon", "--out", str(tmp_path)])
+    assert info.value.code == 2
+    assert capsys.readouterr().err.splitlines()[-1] == (
+        "rh1 eval --env v1: error: argument --conditions: invalid choice: 'moon' (choose from 'commands', "
+        "'pushes', 'floor')"
+    )
 
 
 def test_two_runs_final_models_get_two_rows(tmp_path) -> None:
@@ -63,7 +85,7 @@ def test_two_runs_final_models_get_two_rows(tmp_path) -> None:
     }
     with pytest.raises(ValueError, match="more than once"):
         labels([a, a])
-    with pytest.raises(SystemExit, match="zero"):
+    with pytest.raises(SystemExit, match=r"^rh1 eval: error: --policy names \['zero'\] more than once$"):
         rh1(["eval", "--policy", "zero", "zero", "--episodes", "1", "--seconds", "1", "--out", str(tmp_path)])
 
 
@@ -120,6 +142,7 @@ def test_set_gives_every_controller_the_settings_and_a_checkpoint_refuses_others
     keyword arguments plays (and not the default rhythm's episode); a checkpoint trained on the 0.4 s rhythm plays
     on it without ``--set`` (its run config carries it) and refuses another rhythm by name."""
     import json
+    import re
     from pathlib import Path
 
     timing = {"t_single": 0.4, "t_double": 0.15, "min_t_single": 0.4}
@@ -131,7 +154,11 @@ def test_set_gives_every_controller_the_settings_and_a_checkpoint_refuses_others
     assert fast["energy"][0] != slow["energy"][0]
     policy = str(Path(__file__).resolve().parents[1] / "agents" / "pretrained" / "rsl_residual_step_fast.pt")
     assert rh1(["eval", "--policy", policy, "--episodes", "1", "--seconds", "1", "--out", str(tmp_path)]) == 0
-    with pytest.raises(ValueError, match="gait_timing"):
+    refused = (
+        rf"^rh1 eval: error: {re.escape(policy)}: the policy was trained with gait_timing = \{{'t_single': 0\.4, "
+        r"'t_double': 0\.15, 'min_t_single': 0\.4\}, the env has \{'t_single': 0\.5, 'min_t_single': 0\.5\}"
+    )
+    with pytest.raises(SystemExit, match=refused):
         rh1(
             [
                 "eval",

@@ -60,25 +60,34 @@ def side_step_plan(p: GaitParams) -> FootstepPlan:
     )
 
 
-def assert_reached(model: dyn.Model, ref: ReferenceGait, tol: float = 1e-3) -> None:
-    """Forward kinematics of ref.q meets the COG and sole targets; leg joints keep LEG_MARGIN inside their
-    URDF limits; joint speeds stay under the URDF velocity limits."""
+def reach_report(model: dyn.Model, ref: ReferenceGait, every: int = 4) -> tuple[np.ndarray, float, float]:
+    """How well ref.q realises its targets, by forward kinematics every ``every`` samples: the worst COG miss (m),
+    sole position miss (m) and sole orientation miss (rad); the leg joints' smallest distance to their URDF
+    position limits (rad); the largest leg joint speed as a fraction of its URDF velocity limit."""
     data = model.create_data()
     soles = {"l_sole": sole_transforms(ref.left), "r_sole": sole_transforms(ref.right)}
     worst = np.zeros(3)
-    for k in range(0, len(ref), 4):
+    for k in range(0, len(ref), every):
         com = dyn.center_of_mass(model, data, ref.q[k])  # runs the forward kinematics too
         worst[0] = max(worst[0], np.linalg.norm(com - ref.com[k]))
         for name, target in soles.items():
             g = data.oMf[model.frame_id(name)]
             worst[1] = max(worst[1], np.linalg.norm(g[:3, 3] - target[k, :3, 3]))
             worst[2] = max(worst[2], np.linalg.norm(dyn.lie.log_so3(target[k, :3, :3] @ g[:3, :3].T)))
-    assert np.all(worst <= tol), worst
     leg = np.array([("hip" in n or "knee" in n or "ankle" in n) for n in model.joint_names])
     qj = ref.joint_positions[:, leg]
-    margin = np.minimum(qj - model.q_lower[leg], model.q_upper[leg] - qj).min()
+    margin = float(np.minimum(qj - model.q_lower[leg], model.q_upper[leg] - qj).min())
+    speed = float((np.abs(ref.joint_velocities[:, leg]) / model.velocity_limit[leg]).max())
+    return worst, margin, speed
+
+
+def assert_reached(model: dyn.Model, ref: ReferenceGait, tol: float = 1e-3, every: int = 4) -> None:
+    """Forward kinematics of ref.q meets the COG and sole targets; leg joints keep LEG_MARGIN inside their
+    URDF limits; joint speeds stay under the URDF velocity limits."""
+    worst, margin, speed = reach_report(model, ref, every)
+    assert np.all(worst <= tol), worst
     assert margin >= LEG_MARGIN - 1e-3, margin
-    assert np.all(np.abs(ref.joint_velocities[:, leg]) <= model.velocity_limit[leg])
+    assert speed <= 1.0, speed
 
 
 # ------------------------------------------------------------------------------------------------ at the limits
@@ -225,6 +234,8 @@ def test_v0_reset_with_an_unreachable_gait_raises() -> None:
 def test_the_guard_catches_what_the_static_limits_let_through(
     rh1: dyn.Model, changes: dict, field: str, joint_or_residual: str
 ) -> None:
+    """Gaits no static limit refuses but the legs cannot make: the guard names the field, the joint or residual
+    and the time; unchecked, forward kinematics shows the pattern is a clamped best effort (the oracle)."""
     p = DEFAULT.replace(n_steps=4, **changes)  # accepted: no static limit covers it
     with pytest.raises(GaitConfigError, match=f"^{field}") as info:
         generate_reference(p, rh1)
@@ -232,8 +243,8 @@ def test_the_guard_catches_what_the_static_limits_let_through(
     # the oracle: unchecked, the pattern really is a clamped best effort (FK misses a target or a leg
     # joint sits on its URDF limit)
     ref = generate_reference(p, rh1, check_reach=False)
-    with pytest.raises(AssertionError):
-        assert_reached(rh1, ref)
+    worst, margin, speed = reach_report(rh1, ref)
+    assert worst.max() > 1e-3 or margin < LEG_MARGIN - 1e-3 or speed > 1.0, (worst, margin, speed)
     leg = np.array([("hip" in n or "knee" in n or "ankle" in n) for n in rh1.joint_names])
     qj = ref.joint_positions[:, leg]
     on_limit = np.minimum(qj - rh1.q_lower[leg], rh1.q_upper[leg] - qj).min() <= 2e-3
@@ -256,12 +267,19 @@ V0_CORNERS = list(itertools.product([0.06, 0.16], [0.17, 0.20], [-0.15, 0.0, 0.1
 def test_the_guard_is_silent_on_the_v0_ranges(
     rh1: dyn.Model, step_length: float, step_width: float, turn: float
 ) -> None:
-    """The corners of configs/env.yaml's gait ranges (n_steps 8); the whole 168-gait grid is in docs/gait.md."""
+    """The corners of configs/env.yaml's gait ranges (n_steps 8); the whole 168-gait grid is in docs/gait.md.
+    The guard stays silent, and rightly: forward kinematics of the pattern meets its COG and sole targets within
+    1 mm, the legs keep their margin from the URDF limits and their speeds under the URDF's."""
     p = DEFAULT.replace(n_steps=8, step_length=step_length, step_width=step_width, turn_per_step=turn)
-    generate_reference(p, rh1)
+    ref = generate_reference(p, rh1)
+    assert len(ref.plan.footsteps) == 8 + 3
+    assert_reached(rh1, ref, every=8)
 
 
 def test_the_guard_is_silent_on_the_default_gait_and_the_demo_turn(rh1: dyn.Model) -> None:
-    generate_reference(GaitParams.from_yaml(), rh1)
+    """configs/gait.yaml's gait and the demo's 90° turn in 9 steps: generated with the guard on and reached by
+    forward kinematics (assert_reached); the turn ends at π/2 (10° per step)."""
+    assert_reached(rh1, generate_reference(GaitParams.from_yaml(), rh1), every=8)
     ref = generate_reference(GaitParams.from_yaml().replace(n_steps=9, turn_per_step=math.pi / 18), rh1)
+    assert_reached(rh1, ref, every=8)
     assert ref.plan.footsteps[-1].yaw == pytest.approx(math.pi / 2)

@@ -9,7 +9,6 @@ differences for the analytic velocities.
 from __future__ import annotations
 
 import math
-import time
 from pathlib import Path
 
 import numpy as np
@@ -527,26 +526,20 @@ def test_replace_returns_validated_copy() -> None:
 
 
 def test_plan_arrays_shapes_and_read_only(plan: FootstepPlan) -> None:
+    """The plan's arrays have one row per sample and are read-only (numpy's refusal); a point array of the
+    wrong length is refused naming both shapes."""
     T = plan.n_samples
     assert plan.t.shape == (T,)
     assert plan.zmp_ref.shape == (T, 2)
     for a in (plan.left, plan.right, plan.left_vel, plan.right_vel):
         assert a.shape == (T, 4)
     assert plan.contact.shape == (T, 2) and plan.phase.shape == (T,) and plan.step_index.shape == (T,)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^assignment destination is read-only$"):
         plan.zmp_ref[0, 0] = 1.0
-    with pytest.raises(ValueError, match="shape"):
+    with pytest.raises(ValueError, match=rf"^points must have shape \({T}, 2\), got \(3, 2\)$"):
         plan.zmp_in_support(np.zeros((3, 2)))
 
 
-# ---------------------------------------------------------------------------------------------------------- speed
-
-
-def test_plan_and_preview_are_fast() -> None:
-    t0 = time.perf_counter()
-    plan = plan_footsteps(GaitParams())
-    cart = preview_com(plan)
-    elapsed = time.perf_counter() - t0
-    print(f"20-step plan + preview: {elapsed * 1e3:.1f} ms for {plan.n_samples} samples")
-    assert cart.com.shape == (plan.n_samples, 2)
-    assert elapsed < 5.0
+# The wall-clock time of the 20-step plan + preview (this file's former speed test) is measured by
+# benchmarks/bench_gait.py, beside the online generator's; its shapes are checked by
+# test_cart_table_trajectory_obeys_the_model on the same default plan.

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -14,8 +16,11 @@ from .urdf_factory import random_tree_urdf
 RH1_JOINTS = {
     "waist_yaw",
     *(f"{s}_{j}" for s in "lr" for j in ("shoulder_pitch", "shoulder_roll", "elbow_pitch", "wrist_roll")),
-    *(f"{s}_{j}" for s in "lr" for j in ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch",
-                                          "ankle_roll")),
+    *(
+        f"{s}_{j}"
+        for s in "lr"
+        for j in ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch", "ankle_roll")
+    ),
 }
 
 
@@ -50,8 +55,7 @@ def test_body_inertias_are_physical(rh1: dyn.Model) -> None:
         assert Ix + Iy >= Iz and Iy + Iz >= Ix and Ix + Iz >= Iy
         # The principal COG frame diagonalises the inertia (paper eq. 3).
         R = rh1.cog_placement[i, :3, :3]
-        np.testing.assert_allclose(R.T @ rh1.inertia_com[i] @ R, np.diag(rh1.principal_inertia[i]),
-                                   atol=1e-12)
+        np.testing.assert_allclose(R.T @ rh1.inertia_com[i] @ R, np.diag(rh1.principal_inertia[i]), atol=1e-12)
         assert np.linalg.det(R) == pytest.approx(1.0)
 
 
@@ -60,19 +64,20 @@ def test_screw_model_is_consistent(rh1: dyn.Model) -> None:
     for i in range(1, rh1.nbodies):
         from dynamics import lie
 
-        np.testing.assert_allclose(rh1.twist_home[i], lie.adjoint(rh1.home_pose[i]) @ rh1.axis_body[i],
-                                   atol=1e-15)
+        np.testing.assert_allclose(rh1.twist_home[i], lie.adjoint(rh1.home_pose[i]) @ rh1.axis_body[i], atol=1e-15)
         # A revolute twist (−ω × q, ω) has its axis through the joint origin q.
         w, v = rh1.twist_home[i, 3:], rh1.twist_home[i, :3]
         np.testing.assert_allclose(v, -np.cross(w, rh1.home_pose[i, :3, 3]), atol=1e-15)
 
 
 def test_model_is_frozen(rh1: dyn.Model) -> None:
-    with pytest.raises(ValueError):
+    """The model's arrays are read-only (numpy's own refusal) and its fields cannot be reassigned (a frozen
+    dataclass), so a simulator sharing it cannot be changed behind its back."""
+    with pytest.raises(ValueError, match=r"^assignment destination is read-only$"):
         rh1.body_kin[0, 0] = 1.0
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"^assignment destination is read-only$"):
         rh1.mass[0] = 1.0
-    with pytest.raises(AttributeError):
+    with pytest.raises(dataclasses.FrozenInstanceError, match=r"^cannot assign to field 'name'$"):
         rh1.name = "other"  # type: ignore[misc]
 
 

@@ -148,21 +148,24 @@ def test_eval_plays_both_simulators_in_one_table(tmp_path, capsys):
     """``rh1 eval --backend ours mujoco``: each controller on both simulators, the same seeds, one table."""
     from agents.cli import main as rh1
 
-    rh1(
-        [
-            "eval",
-            "--policy",
-            "zero",
-            "--episodes",
-            "1",
-            "--seconds",
-            "1",
-            "--backend",
-            "ours",
-            "mujoco",
-            "--out",
-            str(tmp_path),
-        ]
+    assert (
+        rh1(
+            [
+                "eval",
+                "--policy",
+                "zero",
+                "--episodes",
+                "1",
+                "--seconds",
+                "1",
+                "--backend",
+                "ours",
+                "mujoco",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
     )
     out = capsys.readouterr().out
     assert "| controller | condition | simulator |" in out
@@ -186,14 +189,69 @@ def test_mujoco_threads_do_not_change_the_numbers():
     assert np.array_equal(out[0][0], out[0][2])
 
 
-def test_core_env_works_without_mujoco(monkeypatch):
-    """MuJoCo stays optional: the env imports and runs on ours without it; asking for it says how to get it."""
-    monkeypatch.setitem(__import__("sys").modules, "mujoco", None)
-    env = gym.make("Rh1Walk-v1")
-    env.reset(seed=0)
-    env.step(np.zeros(21, np.float32))
-    with pytest.raises(ImportError, match=r"pip install"):
-        MujocoBatchSimulator(1)
+NO_MUJOCO = """
+import json, sys
+tried = []
+class NoMujoco:  # before anything is imported: `import mujoco` fails as on an install without it, and is noted
+    def find_spec(self, name, path=None, target=None):
+        if name == "mujoco" or name.startswith("mujoco."):
+            tried.append(name)
+            raise ModuleNotFoundError(f"No module named {name!r}", name=name)
+sys.meta_path.insert(0, NoMujoco())
+import gymnasium as gym
+import numpy as np
+import rh1_env
+env = gym.make("Rh1Walk-v1")
+env.reset(seed=3)
+obs, reward, term, trunc, info = env.step(np.full(21, 0.01, np.float32))
+out = {"tried": list(tried), "imported": sorted(m for m in sys.modules if m.split(".")[0] == "mujoco")}
+out.update(obs=obs.tolist(), reward=float(reward), backend=type(env.unwrapped.core.sim).__name__)
+try:
+    gym.make("Rh1Walk-v1", backend="mujoco")
+except ImportError as e:
+    out["env_error"] = str(e)
+from agents.cli import main
+try:
+    main(["view", "--backend", "mujoco", "--out", sys.argv[1]])
+except SystemExit as e:
+    out["cli_error"] = e.code
+print(json.dumps(out))
+"""
+
+
+def test_core_env_works_without_mujoco(tmp_path):
+    """MuJoCo stays optional. In a fresh interpreter where ``import mujoco`` fails (a meta-path finder installed
+    before anything is imported, so a top-level ``import mujoco`` anywhere in ``rh1_env`` would fail too):
+    importing rh1_env and building and stepping the env do not even try to import it (the documented promise;
+    a guarded ``try: import mujoco`` would be caught too); Rh1Walk-v1 builds on ours and steps to the same
+    observation and reward as here (mujoco installed; same seed, same action); backend="mujoco" says how to get
+    it, from the env and as the CLI's one line."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[1]
+    env = {**__import__("os").environ, "PYTHONPATH": str(repo)}
+    done = subprocess.run(
+        [sys.executable, "-W", "ignore", "-c", NO_MUJOCO, str(tmp_path)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout.strip().splitlines()[-1])
+    assert out["tried"] == [] and out["imported"] == []  # not even tried (a guarded import would be)
+    assert out["backend"] == "BatchSimulator"
+    here = gym.make("Rh1Walk-v1")
+    here.reset(seed=3)
+    obs, reward, *_ = here.step(np.full(21, 0.01, np.float32))
+    assert np.array_equal(np.asarray(out["obs"], np.float32), obs) and out["reward"] == float(reward)
+    promise = "backend='mujoco' needs the mujoco package: pip install 'rh1-walk[mujoco]' (or pip install mujoco)"
+    assert out["env_error"] == promise
+    assert out["cli_error"] == f"rh1 view: error: {promise}"
 
 
 def test_both_backends_implement_the_physics_interface():

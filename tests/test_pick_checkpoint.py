@@ -75,13 +75,24 @@ def test_pick_follows_the_rule() -> None:
 
 
 def test_cli_prints_the_pick_and_refuses_bad_input(tmp_path: Path, capsys) -> None:
+    """``pick`` prints the rule's choice as a checkpoint path in --run; a bad --stage-start and a run without
+    final_model.pt are argparse's usage errors (status 2) with their exact messages."""
     res = tmp_path / "results.json"
     res.write_text(json.dumps(_rows({"final_model": (6, 0.0437, 7, 0.0439), "model_9500": (9, 0.0401, 18, 0.0423)})))
     assert main(["pick", str(res), "--run", "runs/x"]) == 0
     assert capsys.readouterr().out.strip() == str(Path("runs/x/final_model.pt"))
-    with pytest.raises(SystemExit):
-        main(["candidates", str(tmp_path), "--stage-start", "not_a_run"])
-    assert "--stage-start" in capsys.readouterr().err
-    with pytest.raises(SystemExit):
-        main(["candidates", str(tmp_path / "missing"), "--stage-start", "10"])
-    assert "final_model.pt" in capsys.readouterr().err
+    for argv, message in (
+        (
+            ["candidates", str(tmp_path), "--stage-start", "not_a_run"],
+            "--stage-start: 'not_a_run' is neither seconds nor a run folder with a curve.csv",
+        ),
+        (
+            ["candidates", str(tmp_path / "missing"), "--stage-start", "10"],
+            f"{tmp_path / 'missing'}: no final_model.pt",
+        ),
+    ):
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        assert info.value.code == 2  # argparse's usage error
+        last = capsys.readouterr().err.splitlines()[-1]
+        assert last.endswith(f": error: {message}") and " " not in last.partition(": error: ")[0], last

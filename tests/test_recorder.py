@@ -164,6 +164,8 @@ def test_bad_arguments_are_named() -> None:
 
 
 def test_cli_demo_and_view(tmp_path, capsys) -> None:
+    """``rh1 demo`` (fixed gait and command schedule) and ``rh1 view`` (v1, v0) write their recordings and
+    figures, counted by reading them back; an unknown policy is refused with its exact one line."""
     from agents.cli import main
 
     assert main(["demo", "--fixed-gait", "--steps", "2", "--out", str(tmp_path / "demo")]) == 0
@@ -182,8 +184,12 @@ def test_cli_demo_and_view(tmp_path, capsys) -> None:
     assert read(tmp_path / "view" / "episode_000.rrd")[0]["/world/cog"] >= 2  # Rh1Walk-v1 by default
     assert main(["view", "--env", "v0", "--policy", "scripted", "--episodes", "1", "--out", str(tmp_path / "v0")]) == 0
     assert read(tmp_path / "v0" / "episode_000.rrd")[0]["/world/cog"] >= 2
-    with pytest.raises(SystemExit):
+    with pytest.raises(SystemExit) as info:
         main(["view", "--policy", "no-such-policy"])
+    assert info.value.code == (
+        "rh1 view: error: --policy: 'no-such-policy' is neither zero, scripted, scripted:GAINS, random nor an "
+        "existing checkpoint file"
+    )
 
 
 def test_scene_picture_is_drawn_from_the_recording(walk, tmp_path) -> None:

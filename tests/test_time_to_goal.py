@@ -4,6 +4,7 @@ played on other episodes refused by name."""
 from __future__ import annotations
 
 import csv
+import re
 import sys
 from pathlib import Path
 
@@ -45,10 +46,17 @@ def test_from_csv_merges_runs_and_rejudges_the_goal(tmp_path: Path) -> None:
     assert {r["seeds"] for r in rows} == {"500–699"}
 
 
-def test_from_csv_refuses_tables_on_other_episodes(tmp_path: Path) -> None:
+def test_from_csv_refuses_tables_on_other_episodes(tmp_path: Path, capsys) -> None:
+    """Tables on other seeds cannot be merged (the later one is named, with both seed ranges); no input at all
+    is argparse's usage error with its message."""
     a = _table(tmp_path / "a.csv", [("A", 5.0, 100, 1000, 7, 200, 0.05, 0.1, 0)])
     b = _table(tmp_path / "b.csv", [("B", 5.0, 95, 950, 0, 200, 0.02, 0.1, 1)], seeds="11000–11199")
-    with pytest.raises(ValueError, match=r"b\.csv"):
+    with pytest.raises(
+        ValueError, match=rf"^{re.escape(str(b))}: rows on seeds 11000–11199 \(200 episodes\), not 500–699$"
+    ):
         main(["--from-csv", str(a), str(b)])
-    with pytest.raises(SystemExit):  # neither runs nor tables
+    with pytest.raises(SystemExit) as info:  # neither runs nor tables
         main([])
+    assert info.value.code == 2  # argparse's usage error
+    last = capsys.readouterr().err.splitlines()[-1]
+    assert last.endswith(": error: give run folders or --from-csv tables (one of the two)"), last

@@ -4,8 +4,6 @@ Pinocchio elsewhere), the URDF limits, and the contact forces the simulator meas
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
@@ -74,14 +72,23 @@ def test_feedforward_balances_the_floating_base(rh1: dyn.Model, six_steps) -> No
     assert np.abs(acc - a).max() <= 1e-6 * max(1.0, np.abs(a).max())
 
 
-def test_a_20_step_gait_is_generated_well_under_a_second(rh1: dyn.Model) -> None:
-    generate_reference(GaitParams.from_yaml().replace(n_steps=2), rh1)  # compiled kernels warm
-    t0 = time.perf_counter()
+def test_the_default_20_step_gait_is_generated_and_reached(rh1: dyn.Model) -> None:
+    """configs/gait.yaml's 20 steps (its wall-clock time is benchmarks/bench_gait.py's): 20 steps + the 3 initial
+    and closing footsteps; forward kinematics of q every 40 samples meets the COG and sole targets within 1 mm;
+    the walk ends at rest with the COG over the mid-point of the final feet (within 2 mm)."""
     ref = generate_reference(GaitParams.from_yaml(), rh1)
-    elapsed = time.perf_counter() - t0
-    print(f"20-step gait ({len(ref)} samples) generated in {elapsed:.3f} s")
     assert len(ref.plan.footsteps) == 20 + 3
-    assert elapsed < 3.0  # ≈ 0.5 s here; loose because CI machines are noisy
+    data = rh1.create_data()
+    soles = {"l_sole": sole_transforms(ref.left), "r_sole": sole_transforms(ref.right)}
+    worst = 0.0
+    for k in range(0, len(ref), 40):
+        worst = max(worst, float(np.linalg.norm(dyn.center_of_mass(rh1, data, ref.q[k]) - ref.com[k])))
+        for name, target in soles.items():
+            worst = max(worst, float(np.linalg.norm(data.oMf[rh1.frame_id(name), :3, 3] - target[k, :3, 3])))
+    assert worst <= 1e-3, worst
+    mid = 0.5 * (ref.left[-1, :2] + ref.right[-1, :2])
+    assert np.linalg.norm(ref.com[-1, :2] - mid) <= 2e-3
+    assert np.abs(ref.v[-1]).max() <= 1e-2
 
 
 def test_scripted_controller_walks_six_steps(six_steps) -> None:
