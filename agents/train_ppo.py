@@ -23,8 +23,19 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_CONFIG = REPO / "configs" / "ppo" / "residual.yaml"
-KEYS = {"seed", "total_timesteps", "n_envs", "base", "policy_gain", "shift_gain", "env", "ppo", "vecnormalize",
-        "eval", "checkpoint_freq"}
+KEYS = {
+    "seed",
+    "total_timesteps",
+    "n_envs",
+    "base",
+    "policy_gain",
+    "shift_gain",
+    "env",
+    "ppo",
+    "vecnormalize",
+    "eval",
+    "checkpoint_freq",
+}
 BASES = ("none", "scripted")
 
 
@@ -82,6 +93,12 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         if isinstance(val, bool) or not isinstance(val, int) or val < 1:
             raise ValueError(f"{path}: eval.{key} must be a positive integer, got {val!r}")
     out["eval"] = ev
+    from rh1_env.core import EnvConfig  # the env fields are checked by the env itself (EnvConfig names a wrong one)
+
+    try:
+        EnvConfig.from_yaml_and_kwargs(**_env_kwargs(out["env"]))
+    except ValueError as e:
+        raise ValueError(f"{path}: env: {e}") from e
     return out
 
 

@@ -3,6 +3,7 @@ native vector env against single envs."""
 
 from __future__ import annotations
 
+import re
 import warnings
 
 import gymnasium as gym
@@ -60,13 +61,23 @@ def test_registered_spaces_and_observation_table() -> None:
 
 
 def test_gymnasium_and_sb3_env_checkers_pass() -> None:
+    """Gymnasium's and stable-baselines3's env checkers accept the env and report nothing: they raise on a hard
+    failure but only warn on most (an observation outside its space or of another dtype, a non-bool terminated,
+    a reset that ignores its seed, ...), so every warning is recorded and the only ones allowed are Gymnasium's
+    two notices that the observation space is unbounded, which it is (obs has no finite bounds)."""
     from gymnasium.utils.env_checker import check_env
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=".*Box observation space (minimum|maximum) value.*")
-        check_env(make().unwrapped, skip_render_check=True)
-        sb3_check_env(rh1_env.Rh1WalkEnv(gait_ranges=SHORT), warn=False)
+    env, sb3_env = make().unwrapped, rh1_env.Rh1WalkEnv(gait_ranges=SHORT)
+    assert np.all(np.isinf(env.observation_space.low)) and np.all(np.isinf(env.observation_space.high))
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        check_env(env, skip_render_check=True)
+        sb3_check_env(sb3_env, warn=True)
+    unbounded = re.compile(r"A Box observation space (minimum|maximum) value is (-)?infinity")
+    others = [str(w.message) for w in seen if not unbounded.search(str(w.message))]
+    assert others == [], others
+    assert len(seen) == 2  # the two notices: the checkers ran their checks
 
 
 def test_same_seed_same_episode_bit_for_bit() -> None:

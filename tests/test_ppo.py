@@ -111,23 +111,70 @@ def test_cli_eval_writes_tables(tmp_path, capsys) -> None:
         assert (tmp_path / f).stat().st_size > 0
 
 
-def test_scripted_base_is_added_to_the_policy(tmp_path) -> None:
-    from agents.scripted import ScriptedPolicy
+def _constant_network(path, bias: np.ndarray) -> None:
+    """Make the saved SB3 model's deterministic action the constant ``bias`` whatever the observation: its action
+    head's weights zeroed, its bias set (the mean of SB3's Gaussian is that linear head's output)."""
+    import torch
+    from stable_baselines3 import PPO
 
+    model = PPO.load(path, device="cpu")
+    with torch.no_grad():
+        model.policy.action_net.weight.zero_()
+        model.policy.action_net.bias.copy_(torch.as_tensor(bias))
+    model.save(path)
+
+
+def _play_against_reference(path, bias: np.ndarray, gain: float, shift_gain: float, steps: int = 6) -> None:
+    """Play the checkpoint ``path`` (network output ``bias``), loaded by rh1 eval's make_policy, on Rh1Walk-v0
+    beside an independent scripted controller fed the same observations: each action must be the documented
+    composition clip(scripted(obs, shift_gain × bias[-2:]) + gain × bias[:21], ±1) (configs/ppo/residual.yaml,
+    train_ppo.residual_action), and the network must see the observation normalised by SB3's own
+    VecNormalize.normalize_obs with the run's saved statistics."""
+    import pickle
+
+    from agents.scripted import ScriptedPolicy
+    from agents.train_ppo import vecnormalize_path
+
+    env = gym.make("Rh1Walk-v0")
+    pol = make_policy(str(path), env)
+    assert pol.model.action_space.shape == ((21 if gain > 0 else 0) + (2 if shift_gain > 0 else 0),)
+    assert (pol.gain, pol.shift_gain) == (gain, shift_gain)
+    ref = ScriptedPolicy(env)  # a second controller: its filter state is its own, from the same observations
+    with open(vecnormalize_path(path), "rb") as fh:
+        vn = pickle.load(fh)
+    seen, predict = [], pol.model.predict
+
+    def spy(o, **kw):  # what the network is given
+        seen.append(np.array(o))
+        return predict(o, **kw)
+
+    pol.model.predict = spy
+    b = bias.astype(np.float64)
+    obs, _ = env.reset(seed=1)
+    pol.reset()
+    moved, clipped = 0.0, 0
+    for _ in range(steps):
+        act = pol(obs)
+        base = ref(obs, shift_gain * b[-2:] if shift_gain > 0 else None)
+        summed = base + (gain * b[:21] if gain > 0 else 0.0)
+        np.testing.assert_allclose(act, np.clip(summed, -1.0, 1.0), rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(seen[-1], vn.normalize_obs(obs))
+        moved, clipped = max(moved, float(np.abs(ref.shift).max())), clipped + int(np.sum(np.abs(summed) > 1.0))
+        obs, *_ = env.step(act)
+    assert moved > 1e-4  # the stabiliser's filter left zero: the scripted part was not trivially zero
+    assert clipped > 0 or gain < 1.0  # at gain 1 the ±1 residuals push some leg targets past ±1: the clip acts
+
+
+def test_scripted_base_is_added_to_the_policy(tmp_path) -> None:
+    """A run with ``base: scripted`` (policy_gain 1) gives a checkpoint whose action is the scripted controller's
+    plus the network's: with the network made a known constant b, each action equals clip(scripted(obs) + b, ±1),
+    the scripted action computed by a separate ScriptedPolicy on the same observations (b of ±1 and 0.5: some
+    sums pass ±1 and are clipped)."""
     cfg = dict(TINY, total_timesteps=256, base="scripted", eval={"freq": 10_000, "episodes": 1})
     run = train(cfg, name="based", out=tmp_path, progress=False)
-    env = gym.make("Rh1Walk-v0")
-    pol = make_policy(str(run / "final_model.zip"), env)
-    assert pol.base is not None
-    obs, _ = env.reset(seed=1)
-    for _ in range(5):  # let the stabiliser's filter move off zero
-        obs, *_ = env.step(pol(obs))
-    raw = pol.model.predict(
-        np.clip((obs - pol.norm[0]) / pol.norm[1], -pol.norm[2], pol.norm[2]).astype(np.float32), deterministic=True
-    )[0]
-    ref = ScriptedPolicy(env)
-    ref.shift = pol.base.shift.copy()
-    np.testing.assert_allclose(pol(obs), np.clip(raw + ref(obs), -1, 1), atol=1e-6)
+    bias = np.tile([1.0, -1.0, 0.5], 7).astype(np.float32)
+    _constant_network(run / "final_model.zip", bias)
+    _play_against_reference(run / "final_model.zip", bias, 1.0, 0.0)
 
 
 def test_the_shipped_checkpoint_walks_on_the_scripted_base() -> None:
@@ -189,25 +236,25 @@ def test_shift_residual_enters_the_stabiliser_filter() -> None:
 
 @pytest.mark.parametrize("gain", [0.5, 0.0])
 def test_the_pelvis_shift_channel_is_added_to_the_policy(tmp_path, gain) -> None:
-    """Joint residuals (gain > 0) and the two pelvis-shift outputs, or the shift outputs alone (gain 0)."""
-    from agents.scripted import ScriptedPolicy
-
-    cfg = dict(TINY, total_timesteps=256, base="scripted", policy_gain=gain, shift_gain=0.02,
-               eval={"freq": 10_000, "episodes": 1})
+    """Joint residuals (gain > 0) and the two pelvis-shift outputs, or the shift outputs alone (gain 0): with the
+    network made a known constant b, each action equals clip(scripted(obs, 0.02 b[-2:]) + gain b[:21], ±1), the
+    scripted action (its filter fed the shift residual) computed by a separate ScriptedPolicy on the same
+    observations; the same checkpoint under a run config without the channel is refused, naming both widths."""
+    cfg = dict(
+        TINY,
+        total_timesteps=256,
+        base="scripted",
+        policy_gain=gain,
+        shift_gain=0.02,
+        eval={"freq": 10_000, "episodes": 1},
+    )
     run = train(cfg, name="shifted", out=tmp_path, progress=False)
-    env = gym.make("Rh1Walk-v0")
-    pol = make_policy(str(run / "final_model.zip"), env)
     n = 23 if gain > 0 else 2
-    assert pol.model.action_space.shape == (n,) and pol.shift_gain == pytest.approx(0.02)
-    obs, _ = env.reset(seed=1)
-    for _ in range(5):
-        obs, *_ = env.step(pol(obs))
-    z = np.clip((obs - pol.norm[0]) / pol.norm[1], -pol.norm[2], pol.norm[2]).astype(np.float32)
-    raw = pol.model.predict(z, deterministic=True)[0]
-    ref = ScriptedPolicy(env)
-    ref.shift = pol.base.shift.copy()
-    want = ref(obs, 0.02 * raw[-2:]) + (gain * raw[:21] if gain > 0 else 0.0)
-    np.testing.assert_allclose(pol(obs), np.clip(want, -1, 1), atol=1e-6)
+    joints = np.linspace(-0.9, 0.9, 21) if gain > 0 else np.zeros(0)
+    bias = np.concatenate([joints, [0.75, -0.5]]).astype(np.float32)
+    _constant_network(run / "final_model.zip", bias)
+    _play_against_reference(run / "final_model.zip", bias, gain, 0.02)
+    env = gym.make("Rh1Walk-v0")
     # the same checkpoint under a run config without the channel: a clear error, not a silent misuse
     other = tmp_path / "other"
     other.mkdir()
@@ -215,6 +262,32 @@ def test_the_pelvis_shift_channel_is_added_to_the_policy(tmp_path, gain) -> None
     (other / "config.yaml").write_text("base: scripted\n")
     with pytest.raises(ValueError, match=rf"actions of shape \({n},\).*needs \(21,\)"):
         make_policy(str(other / "model.zip"), env)
+
+
+def test_the_training_wrapper_steps_the_env_with_the_composed_action() -> None:
+    """What PPO trains on: the scripted-base wrapper (train_ppo.scripted_base_wrapper) around the native batched env
+    steps it with the documented composition. Beside it a plain env of the same seed is stepped with
+    clip(scripted(obs, 0.02 a[:, -2:]) + 0.5 a[:, :21], ±1), the scripted part from a separate ScriptedPolicy on the
+    plain env's observations; both give the same observations bit for bit."""
+    from agents.scripted import ScriptedPolicy
+    from agents.train_ppo import scripted_base_wrapper
+    from rh1_env.vector_env import SB3VecEnv
+
+    wrapped = scripted_base_wrapper(0.5, 0.02)(SB3VecEnv(2, parallel=False))
+    plain = SB3VecEnv(2, parallel=False)
+    wrapped.seed(7)
+    plain.seed(7)
+    assert wrapped.action_space.shape == (23,)
+    obs_w, obs_p = wrapped.reset(), plain.reset()
+    ref = ScriptedPolicy(gym.make("Rh1Walk-v0"))
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        a = rng.uniform(-1.0, 1.0, (2, 23))
+        want = np.clip(ref(obs_p, 0.02 * a[:, -2:]) + 0.5 * a[:, :21], -1.0, 1.0)
+        np.testing.assert_array_equal(obs_w, obs_p)
+        obs_w, obs_p = wrapped.step(a)[0], plain.step(want)[0]
+    np.testing.assert_array_equal(obs_w, obs_p)
+    assert np.abs(ref.shift).max() > 1e-4  # the shift channel moved the stabiliser
 
 
 def test_scripted_gains_spec() -> None:
