@@ -288,6 +288,25 @@ def test_v1_body_slots_along_the_scripted_walk(walk_v1: V1Walk) -> None:
     report("v1 walk, body slots", errs)
 
 
+def v1_reference_slots(r: dict, command: np.ndarray, o: np.ndarray, yaw: float) -> dict:
+    """The v1 reference slots by their definitions, from one robot's online-gait samples ``r`` (stride, steps, com,
+    com_vel, zmp, zmp_ahead, mb_zmp, q at its sample) and its command, in the stance sole's frame (origin ``o``,
+    heading ``yaw``); the next-step yaw relative to the sole's, wrapped."""
+    ph, steps = r["stride"], r["steps"]
+    return {
+        "phase": [math.sin(2 * math.pi * ph), math.cos(2 * math.pi * ph)],
+        "next_steps": np.concatenate(
+            [np.append(in_frame(steps[a, :2], o, yaw), wrap(steps[a, 2] - yaw)) for a in range(2)]
+        ),
+        "command": command,
+        "ref_com": in_frame(r["com"][:2], o, yaw),
+        "ref_com_vel": along(r["com_vel"], yaw),
+        "ref_zmp_ahead": np.concatenate([in_frame(r["zmp"], o, yaw)] + [in_frame(z, o, yaw) for z in r["zmp_ahead"]]),
+        "ref_zmp_motion": in_frame(r["mb_zmp"], o, yaw),
+        "ref_joint_pos": r["q"][7:],
+    }
+
+
 def test_v1_reference_slots_along_the_scripted_walk(walk_v1: V1Walk) -> None:
     """Stride phase, next two footsteps, command, reference COG and COG velocity, reference ZMP now and ahead,
     the reference motion's multibody ZMP and reference joint angles, each from the online gait's ring at the
@@ -301,22 +320,7 @@ def test_v1_reference_slots_along_the_scripted_walk(walk_v1: V1Walk) -> None:
             w = rec.kin.world(row["q"][i], row["forces"][i])
             o, yaw = w.sole_xy[st], w.sole_yaw[st]
             r = {n: a[i] for n, a in row["ring"].items()}
-            ph = r["stride"]
-            steps = r["steps"]
-            want = {
-                "phase": [math.sin(2 * math.pi * ph), math.cos(2 * math.pi * ph)],
-                "next_steps": np.concatenate(
-                    [np.append(in_frame(steps[a, :2], o, yaw), wrap(steps[a, 2] - yaw)) for a in range(2)]
-                ),
-                "command": row["command"][i],
-                "ref_com": in_frame(r["com"][:2], o, yaw),
-                "ref_com_vel": along(r["com_vel"], yaw),
-                "ref_zmp_ahead": np.concatenate(
-                    [in_frame(r["zmp"], o, yaw)] + [in_frame(z, o, yaw) for z in r["zmp_ahead"]]
-                ),
-                "ref_zmp_motion": in_frame(r["mb_zmp"], o, yaw),
-                "ref_joint_pos": r["q"][7:],
-            }
+            want = v1_reference_slots(r, row["command"][i], o, yaw)
             check_slots(row["obs"][i], s, want, errs, where=f"step {t} robot {i}")
     report("v1 walk, reference slots (rings)", errs)
 
@@ -536,20 +540,7 @@ def test_v1_every_slot_on_random_perturbed_states(rh1_pin: PinPair) -> None:
                 n: core.gen.sample(n, k[i], [i])[0]
                 for n in ("com", "com_vel", "zmp", "zmp_ahead", "steps", "stride", "mb_zmp", "q")
             }
-            want |= {
-                "phase": [math.sin(2 * math.pi * S["stride"]), math.cos(2 * math.pi * S["stride"])],
-                "next_steps": np.concatenate(
-                    [np.append(in_frame(S["steps"][a, :2], o, yaw), wrap(S["steps"][a, 2] - yaw)) for a in range(2)]
-                ),
-                "command": core.gen.command[i],
-                "ref_com": in_frame(S["com"][:2], o, yaw),
-                "ref_com_vel": along(S["com_vel"], yaw),
-                "ref_zmp_ahead": np.concatenate(
-                    [in_frame(S["zmp"], o, yaw)] + [in_frame(z, o, yaw) for z in S["zmp_ahead"]]
-                ),
-                "ref_zmp_motion": in_frame(S["mb_zmp"], o, yaw),
-                "ref_joint_pos": S["q"][7:],
-            }
+            want |= v1_reference_slots(S, core.gen.command[i], o, yaw)
             assert set(want) == set(s)
             check_slots(obs[i], s, want, errs, where=f"trial {trial} robot {i}")
     assert airborne == 2
