@@ -56,7 +56,7 @@ v0's eight terms (``Rh1Walk-v0``'s table), tracking the online reference, plus
 | term | weight | value |
 |---|---|---|
 | velocity | 1.0 | exp(−‖v − v_cmd‖² / 0.25²), v the COG velocity over the step in the pelvis heading frame |
-| yaw_rate | 0.5 | exp(−(ω_z − ω_cmd)² / 0.3²), ω_z the pelvis yaw rate |
+| yaw_rate | 0.5 | exp(−(ω_z − ω_cmd)² / 0.3²), ω_z the pelvis angular velocity about the world z axis |
 | velocity_mean | 0 | exp(−‖v̄ − v̄_cmd‖² / 0.1²), means over the last ``reward_window`` (default one stride: 1.7 s) |
 | yaw_rate_mean | 0 | exp(−(ω̄_z − ω̄_cmd)² / 0.2²), the same window |
 | action_rate | 0 | −mean over the joints of (a_t − a_{t−1})² (the clipped actions) |
