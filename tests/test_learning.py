@@ -23,15 +23,14 @@ normaliser on, init_std 0.3, adaptive lr 1e-3: the run with ``learning_rate: 0``
 the sign-flipped one 111, the untrained network 4.7): such a test passes the flipped control. The critics keep
 theirs (they are not played).
 
-Budgets (80 iterations of 16 × 32 steps for rsl_rl and RLlib, 32,768 steps for SB3) were set on seeds 1–4: at half
-these, each trainer missed the criterion at one of the four. Seen on this machine at the default seed 1 (bit for bit
-repeatable): gains rsl_rl +33.4 ± 1.9, SB3 +31.3 ± 2.6, RLlib +35.3 ± 1.7; flipped −30.3, −52.7, −35.0. The
-smallest gain over seeds 1–4 was SB3's +12.4 ± 3.5 (seed 4). On seeds 5 and 6, not used for the budgets, seed 6
-passes every case and seed 5 fails two: rsl_rl +5.3 ± 2.2 and SB3 −8.9 ± 4.7 (its untrained network stood
-unusually long, 60.6); so the criterion holds at the test's seed on this machine, not at every seed.
-``LEARN_SEED=N`` runs another seed.
+Budgets (80 iterations of 32 robots × 32 steps for rsl_rl and RLlib, 65,536 steps for SB3, learning rate 3e-4 for
+all three) were set on seeds 1–6: with 16 robots (and SB3 at 1e-3) rsl_rl and SB3 each missed the criterion at one or
+two of them. Seen on this machine at the default seed 1 (bit for bit repeatable): gains rsl_rl +54.6 ± 2.4, SB3
++47.8 ± 4.0, RLlib +43.3 ± 1.8; flipped −45.6, −70.0, −69.4. The smallest over seeds 1–6: rsl_rl +28.5 ± 1.7, SB3
++22.5 ± 5.2, RLlib +37.1 ± 1.7. On seeds 7 and 8, used for nothing else, every case passes (smallest gain: RLlib
++24.6 ± 1.4). ``LEARN_SEED=N`` runs another seed.
 
-CPU cost: one numba and one torch thread (parallel kernels on two shared cores spin), 16 robots in training, 64 in
+CPU cost: one numba and one torch thread (parallel kernels on two shared cores spin), 32 robots in training, 64 in
 evaluation, short episodes.
 """
 
@@ -48,7 +47,7 @@ import pytest
 from rh1_env.core import EnvConfig
 
 T = 100  # steps per episode (2 s at 50 Hz), in training and evaluation
-N_ENVS = 16  # robots in training
+N_ENVS = 32  # robots in training
 EVAL_ROBOTS = 64
 EVAL_SEED = 1000  # evaluation robot i resets with EVAL_SEED + i
 MARGIN = 10.0  # return: trained − untrained must be at least this
@@ -131,7 +130,7 @@ RSL_ITERATIONS = 80
 
 
 def rsl_config(sign: str) -> dict:
-    """rsl_rl run config: 16 robots × 32 steps per iteration, MLP [64, 64], no actor observation normaliser."""
+    """rsl_rl run config: 32 robots × 32 steps per iteration, MLP [64, 64], no actor observation normaliser."""
     return {
         "seed": SEED,
         "n_envs": N_ENVS,
@@ -178,11 +177,11 @@ def rsl_policy(sign: str, out: Path, iterations: int) -> Callable[[np.ndarray], 
     return RslRlPolicy(run / "final_model.pt", config=load_config(cfg))
 
 
-SB3_STEPS = 32_768
+SB3_STEPS = 65_536
 
 
 def sb3_config(sign: str) -> dict:
-    """SB3 run config: Rh1Walk-v0, 16 robots, MLP [64, 64] with PyTorch's
+    """SB3 run config: Rh1Walk-v0, 32 robots × 32 steps per update, MLP [64, 64] with PyTorch's
     default initialisation (SB3's orthogonal one scales the action layer by 0.01: its untrained mean is a ≈ 0,
     the task's answer), no observation normalisation (reward normalisation on)."""
     return {
@@ -191,7 +190,7 @@ def sb3_config(sign: str) -> dict:
         "n_envs": N_ENVS,
         "env": task_env(sign, "v0"),
         "ppo": {
-            "learning_rate": 1.0e-3,
+            "learning_rate": 3.0e-4,
             "n_steps": 32,
             "batch_size": 128,
             "n_epochs": 5,
@@ -219,7 +218,7 @@ RLLIB_ITERATIONS = 80
 
 
 def rllib_config(sign: str) -> dict:
-    """RLlib run config: the driver samples (no env runner actor), 16 robots × 32 steps per update, MLP [64, 64]."""
+    """RLlib run config: the driver samples (no env runner actor), 32 robots × 32 steps per update, MLP [64, 64]."""
     return {
         "seed": SEED,
         "num_env_runners": 0,
