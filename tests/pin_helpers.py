@@ -71,3 +71,65 @@ def random_state(model: dyn.Model, rng: np.random.Generator):
     v = rng.normal(size=model.nv)
     a = rng.normal(size=model.nv)
     return q, v, a
+
+
+@dataclass
+class RobotWorld:
+    """What Pinocchio and the simulator's per-point contact forces say about one robot, world frame."""
+
+    com: np.ndarray  # (3,)
+    sole_xy: np.ndarray  # (2, 2) left, right sole frame origin (x, y)
+    sole_yaw: np.ndarray  # (2,) heading of each sole frame's x axis
+    zmp: np.ndarray | None  # (2,) Σ f_z r / Σ f_z over the contact points' lowest points, None off the floor
+    foot_fz: np.ndarray  # (2,) Σ f_z over each foot's points
+    pelvis: np.ndarray  # (3, 3) the pelvis rotation
+    non_foot: bool  # a point of a non-foot link pressed on the floor
+    omega: np.ndarray | None  # (3,) pelvis angular velocity, world frame (when v was given)
+
+
+class ContactKinematics:
+    """Pinocchio on a simulator's URDF: the COG, the sole frames, the simulator's contact points (each sphere's body,
+    centre in the body frame and radius; a point is on a foot when it sits on the body carrying that foot's sole
+    frame) and m g from Pinocchio's inertias."""
+
+    def __init__(self, pp: PinPair, sim) -> None:
+        self.pp = pp
+        pm = pp.pmodel
+        self.fid = [pm.getFrameId(f"{s}_sole") for s in "lr"]
+        foot_joint = [pm.frames[f].parentJoint for f in self.fid]
+        cp = sim.contacts
+        self.point_joint = np.asarray(pp.body_to_pin_joint)[cp.body]
+        self.point_local = np.array(cp.local, dtype=float)
+        self.point_radius = np.array(cp.radius, dtype=float)
+        self.point_foot = np.select([self.point_joint == foot_joint[0], self.point_joint == foot_joint[1]], [0, 1], -1)
+        assert (self.point_foot == 0).sum() > 0 and (self.point_foot == 1).sum() > 0
+        self.root = int(pp.body_to_pin_joint[0])
+        self.mg = sum(inertia.mass for inertia in pm.inertias) * float(np.linalg.norm(pm.gravity.linear))
+        self.floor = float(sim.floor.height)
+
+    def world(self, q: np.ndarray, forces: np.ndarray, v: np.ndarray | None = None) -> RobotWorld:
+        pm, pd = self.pp.pmodel, self.pp.pdata
+        qp = self.pp.q_to_pin(q)
+        com = np.array(pin.centerOfMass(pm, pd, qp))  # runs the forward kinematics
+        omega = None
+        if v is not None:
+            pin.forwardKinematics(pm, pd, qp, self.pp.v_to_pin(v))
+            omega = np.array(pin.getVelocity(pm, pd, self.root, pin.LOCAL_WORLD_ALIGNED).angular)
+        pin.updateFramePlacements(pm, pd)
+        xy, yaw = np.zeros((2, 2)), np.zeros(2)
+        for f, fid in enumerate(self.fid):
+            M = pd.oMf[fid]
+            xy[f] = M.translation[:2]
+            yaw[f] = np.arctan2(M.rotation[1, 0], M.rotation[0, 0])
+        fz = forces[:, 2]
+        assert np.all(fz >= 0.0), "the floor only pushes"
+        total = fz.sum()
+        zmp = None
+        if total > 0.0:
+            pts = np.array(
+                [pd.oMi[int(j)].act(r) for j, r in zip(self.point_joint, self.point_local, strict=True)]
+            ) - np.outer(self.point_radius, [0.0, 0.0, 1.0])  # each sphere's lowest point
+            zmp = (fz[:, None] * pts).sum(axis=0)[:2] / total
+        foot = np.array([fz[self.point_foot == f].sum() for f in range(2)])
+        pelvis = np.array(pd.oMi[self.root].rotation)
+        return RobotWorld(com, xy, yaw, zmp, foot, pelvis, bool(((fz > 0.0) & (self.point_foot < 0)).any()), omega)

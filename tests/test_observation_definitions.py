@@ -30,7 +30,7 @@ import dynamics as dyn
 from rh1_env.command_env import Rh1WalkV1Env, Rh1WalkV1VectorEnv
 from rh1_env.vector_env import Rh1WalkVectorEnv
 
-from .pin_helpers import PinPair, pin
+from .pin_helpers import ContactKinematics, PinPair, RobotWorld, pin
 
 REL = 1e-9  # relative tolerance where the oracle is the same formula in float64
 ABS = 1e-10  # absolute floor (m, rad, m/s): float64 rounding of O(1) quantities
@@ -58,56 +58,11 @@ def along(v: np.ndarray, yaw: float) -> np.ndarray:
     return Rotation.from_euler("z", yaw).inv().apply([v[0], v[1], 0.0])[:2]
 
 
-@dataclass
-class World:
-    """What Pinocchio and the contact forces say about one robot's state."""
-
-    com: np.ndarray  # (3,)
-    sole_xy: np.ndarray  # (2, 2) left, right sole frame origin (x, y)
-    sole_yaw: np.ndarray  # (2,) heading of each sole frame's x axis
-    zmp: np.ndarray | None  # (2,) Σ f_z r / Σ f_z, None off the floor
-    foot_fz: np.ndarray  # (2,) Σ f_z over each foot's points
+World = RobotWorld
 
 
-class Kinematics:
-    """Pinocchio on the same URDF: COG, sole frames, contact points; m g from its inertias."""
-
-    def __init__(self, pp: PinPair, sim: dyn.BatchSimulator) -> None:
-        self.pp = pp
-        pm = pp.pmodel
-        self.fid = [pm.getFrameId(f"{s}_sole") for s in "lr"]
-        foot_joint = [pm.frames[f].parentJoint for f in self.fid]
-        cp = sim.contacts
-        self.point_joint = pp.body_to_pin_joint[cp.body]
-        self.point_local = cp.local.copy()
-        self.point_radius = cp.radius.copy()
-        # a point is on a foot when it sits on the body that carries that foot's sole frame
-        self.point_foot = np.select([self.point_joint == foot_joint[0], self.point_joint == foot_joint[1]], [0, 1], -1)
-        assert (self.point_foot == 0).sum() > 0 and (self.point_foot == 1).sum() > 0
-        self.mg = sum(inertia.mass for inertia in pm.inertias) * float(np.linalg.norm(pm.gravity.linear))
-        self.floor = float(sim.floor.height)
-
-    def world(self, q: np.ndarray, forces: np.ndarray) -> World:
-        pm, pd = self.pp.pmodel, self.pp.pdata
-        qp = self.pp.q_to_pin(q)
-        com = np.array(pin.centerOfMass(pm, pd, qp))  # runs the forward kinematics
-        pin.updateFramePlacements(pm, pd)
-        xy, yaw = np.zeros((2, 2)), np.zeros(2)
-        for f, fid in enumerate(self.fid):
-            M = pd.oMf[fid]
-            xy[f] = M.translation[:2]
-            yaw[f] = math.atan2(M.rotation[1, 0], M.rotation[0, 0])
-        fz = forces[:, 2]
-        assert np.all(fz >= 0.0), "the floor only pushes"
-        total = fz.sum()
-        zmp = None
-        if total > 0.0:
-            pts = np.array(
-                [pd.oMi[int(j)].act(r) for j, r in zip(self.point_joint, self.point_local, strict=True)]
-            ) - np.outer(self.point_radius, [0.0, 0.0, 1.0])  # each sphere's lowest point
-            zmp = (fz[:, None] * pts).sum(axis=0)[:2] / total
-        foot = np.array([fz[self.point_foot == f].sum() for f in range(2)])
-        return World(com, xy, yaw, zmp, foot)
+class Kinematics(ContactKinematics):
+    """The shared Pinocchio oracle (``tests/pin_helpers.py``) and the body slots by their definitions."""
 
     def body_slots(self, q: np.ndarray, v: np.ndarray, forces: np.ndarray, stance: int) -> tuple[dict, World]:
         """The documented body slots (joint_pos … foot_force) of a robot at (q, v) with the given stance foot."""

@@ -28,7 +28,7 @@ from agents.scripted import ScriptedPolicy
 from rh1_env.command_env import Rh1WalkV1VectorEnv
 from rh1_env.vector_env import Rh1WalkVectorEnv
 
-from .pin_helpers import PinPair, pin
+from .pin_helpers import ContactKinematics, PinPair
 
 V0_TERMS = ("zmp", "com", "joints", "feet", "progress", "alive", "torque", "energy")
 V1_TERMS = (*V0_TERMS, "velocity", "yaw_rate")
@@ -84,45 +84,26 @@ class Measured:
     theta_dot: np.ndarray
 
 
-class Oracle:
-    """Pinocchio kinematics of the simulator's robot and its contact points (the simulator's contact set:
-    each sphere's body, centre in the body frame and radius)."""
+class Oracle(ContactKinematics):
+    """The shared Pinocchio oracle (``tests/pin_helpers.py``), read as the reward terms need it, and the URDF's
+    effort limits."""
 
     def __init__(self, pair: PinPair, sim) -> None:
-        self.p = pair
-        cp = sim.contacts
-        self.point_joint = np.asarray(pair.body_to_pin_joint)[cp.body]
-        self.local = np.asarray(cp.local, dtype=float)
-        self.radius = np.asarray(cp.radius, dtype=float)
-        self.non_foot = np.asarray(cp.foot) < 0
-        self.sole_frames = [pair.pmodel.getFrameId(n) for n in ("l_sole", "r_sole")]
-        self.root = int(pair.body_to_pin_joint[0])
+        super().__init__(pair, sim)
         self.effort = np.asarray(pair.pmodel.effortLimit)[pair.perm_v[6:]]
-        self.floor = float(sim.floor.height)
 
     def measure(self, q: np.ndarray, v: np.ndarray, forces: np.ndarray) -> Measured:
-        pm, pd = self.p.pmodel, self.p.pdata
-        qp, vp = self.p.q_to_pin(q), self.p.v_to_pin(v)
-        com = np.array(pin.centerOfMass(pm, pd, qp))
-        pin.forwardKinematics(pm, pd, qp, vp)
-        pin.updateFramePlacements(pm, pd)
-        soles = np.array([pd.oMf[f].translation[:2] for f in self.sole_frames])
-        R = pd.oMi[self.root].rotation
-        omega = np.array(pin.getVelocity(pm, pd, self.root, pin.LOCAL_WORLD_ALIGNED).angular)
-        pts = np.array([pd.oMi[int(j)].act(r) for j, r in zip(self.point_joint, self.local, strict=True)])
-        pts[:, 2] -= self.radius  # each sphere's lowest point
-        fz = forces[:, 2]
-        pressed = fz > 0.0
-        zmp = (fz[pressed] @ pts[pressed, :2]) / fz[pressed].sum() if pressed.any() else None
+        w = self.world(q, forces, v)
+        R = w.pelvis
         return Measured(
-            com=com,
-            soles=soles,
-            zmp=zmp,
+            com=w.com,
+            soles=w.sole_xy,
+            zmp=w.zmp,
             yaw=float(np.arctan2(R[1, 0], R[0, 0])),
-            omega=omega,
+            omega=w.omega,
             tilt=float(np.arccos(np.clip(R[2, 2], -1.0, 1.0))),
             height=float(q[2] - self.floor),
-            non_foot=bool((pressed & self.non_foot).any()),
+            non_foot=w.non_foot,
             theta=q[7:].copy(),
             theta_dot=v[6:].copy(),
         )
