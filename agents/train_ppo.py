@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from agents import run_config
+
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_CONFIG = REPO / "configs" / "ppo" / "residual.yaml"
 KEYS = {
@@ -93,17 +95,8 @@ def load_config(path: str | Path | dict | None = None) -> dict:
         if isinstance(val, bool) or not isinstance(val, int) or val < 1:
             raise ValueError(f"{path}: eval.{key} must be a positive integer, got {val!r}")
     out["eval"] = ev
-    from rh1_env.core import EnvConfig  # the env fields are checked by the env itself (EnvConfig names a wrong one)
-
-    try:
-        EnvConfig.from_yaml_and_kwargs(**_env_kwargs(out["env"]))
-    except ValueError as e:
-        raise ValueError(f"{path}: env: {e}") from e
+    run_config.check_env(out["env"], path)
     return out
-
-
-def _env_kwargs(env: dict) -> dict:
-    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in env.items()}
 
 
 def policy_outputs(nj: int, gain: float, shift_gain: float) -> int:
@@ -168,7 +161,7 @@ def make_vec_env(cfg: dict, n_envs: int, seed: int, training: bool = True):
 
     from rh1_env.vector_env import SB3VecEnv
 
-    venv = SB3VecEnv(n_envs, parallel=n_envs > 1, **_env_kwargs(cfg["env"]))
+    venv = SB3VecEnv(n_envs, parallel=n_envs > 1, **run_config.env_kwargs(cfg["env"]))
     venv.seed(seed)
     if cfg.get("base", "none") == "scripted":
         venv = scripted_base_wrapper(float(cfg.get("policy_gain", 1.0)), float(cfg.get("shift_gain", 0.0)))(venv)

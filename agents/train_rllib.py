@@ -66,6 +66,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from agents import run_config
+
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_CONFIG = REPO / "configs" / "rllib" / "ppo.yaml"
 RUN_KEYS = {
@@ -167,22 +169,13 @@ def load_config(path: str | Path | dict | None = None) -> dict:
     if not isinstance(env, dict):
         raise ValueError(f"{where}: env must be a mapping")
     out["env"] = dict(env)
-    from rh1_env.core import EnvConfig
-
-    try:
-        EnvConfig.from_yaml_and_kwargs(**_env_kwargs(out["env"]))
-    except ValueError as e:
-        raise ValueError(f"{where}: env: {e}") from e
+    run_config.check_env(out["env"], where)
     return out
 
 
 def batch_size(cfg: dict) -> int:
     """Samples per PPO update: every env runner's robots × the rollout fragment."""
     return max(1, int(cfg["num_env_runners"])) * int(cfg["envs_per_runner"]) * int(cfg["rollout_fragment_length"])
-
-
-def _env_kwargs(env: dict) -> dict:
-    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in env.items()}
 
 
 def _lean_info_class():
@@ -227,7 +220,7 @@ def make_vector_env(env_config: dict) -> Any:
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     torch.set_num_threads(threads)
     worker = int(getattr(env_config, "worker_index", 0) or 0)
-    env = Rh1WalkV1VectorEnv(n, max_episode_steps=steps, parallel=n > 1 and threads > 1, **_env_kwargs(cfg))
+    env = Rh1WalkV1VectorEnv(n, max_episode_steps=steps, parallel=n > 1 and threads > 1, **run_config.env_kwargs(cfg))
     env.core.footsteps_in_info = False
     return _lean_info_class()(env, seed_offset=worker * n - worker)
 
@@ -512,7 +505,7 @@ class RllibPolicy:
 
     @property
     def env_kwargs(self) -> dict:
-        return _env_kwargs(self.config["env"])
+        return run_config.env_kwargs(self.config["env"])
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         torch = self._torch

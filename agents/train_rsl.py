@@ -46,6 +46,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from agents import run_config
+
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_CONFIG = REPO / "configs" / "rsl_rl" / "scratch.yaml"
 RUN_KEYS = {
@@ -139,13 +141,7 @@ def load_config(path: str | Path | dict | None = None) -> dict:
     runner.setdefault("obs_groups", {"actor": ["policy"], "critic": ["critic"]})
     out["runner"] = runner
     out["env"] = dict(out.get("env", {}))
-    # the env fields are checked by the env itself (EnvConfig names a wrong one)
-    from rh1_env.core import EnvConfig
-
-    try:
-        EnvConfig.from_yaml_and_kwargs(**_env_kwargs(out["env"]))
-    except ValueError as e:
-        raise ValueError(f"{where}: env: {e}") from e
+    run_config.check_env(out["env"], where)
     if out["sim_groups"] is not None:
         if k:
             raise ValueError(f"{where}: sim_groups and mujoco_envs exclude each other (a group names its backend)")
@@ -252,10 +248,6 @@ def _teacher_cfg(cfg: dict) -> dict:
     }
 
 
-def _env_kwargs(env: dict) -> dict:
-    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in env.items()}
-
-
 def make_env(cfg: dict, n_envs: int | None = None, seed: int | None = None):
     """The run's rsl_rl ``VecEnv``: ``n_envs`` robots, the last ``mujoco_envs`` on MuJoCo (a mixed batch), or
     the ``sim_groups`` (each group its own simulator settings)."""
@@ -269,7 +261,7 @@ def make_env(cfg: dict, n_envs: int | None = None, seed: int | None = None):
             cfg["sim_groups"],
             seed=int(cfg["seed"] if seed is None else seed),
             max_episode_length=int(cfg["max_episode_length"]),
-            **_env_kwargs(cfg["env"]),
+            **run_config.env_kwargs(cfg["env"]),
         )
     if cfg.get("mujoco_envs", 0):
         return make_mixed(
@@ -277,14 +269,14 @@ def make_env(cfg: dict, n_envs: int | None = None, seed: int | None = None):
             int(cfg["mujoco_envs"]),
             seed=int(cfg["seed"] if seed is None else seed),
             max_episode_length=int(cfg["max_episode_length"]),
-            **_env_kwargs(cfg["env"]),
+            **run_config.env_kwargs(cfg["env"]),
         )
     return RslRlVecEnv(
         n,
         seed=int(cfg["seed"] if seed is None else seed),
         max_episode_length=int(cfg["max_episode_length"]),
         parallel=n > 1,
-        **_env_kwargs(cfg["env"]),
+        **run_config.env_kwargs(cfg["env"]),
     )
 
 
@@ -610,7 +602,7 @@ class RslRlPolicy:
 
     @property
     def env_kwargs(self) -> dict:
-        return _env_kwargs(self.config["env"])
+        return run_config.env_kwargs(self.config["env"])
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         torch = self._torch
