@@ -18,7 +18,7 @@ Each is also given as a real-time factor: walk seconds made per wall-clock secon
 from __future__ import annotations
 
 import argparse
-import time
+import timeit
 
 import dynamics as dyn
 from rh1_env.gait import GaitParams, plan_footsteps, preview_com
@@ -29,12 +29,7 @@ from rh1_env.gait.reference import generate_reference
 def best_s(fn, repeat: int) -> float:
     """The shortest wall-clock time of ``repeat`` calls of ``fn`` (s), after one warm-up call."""
     fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+    return min(timeit.repeat(fn, number=1, repeat=repeat))
 
 
 def main(argv: list[str] | None = None) -> int:
