@@ -44,6 +44,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from agents.run_config import env_kwargs
 from rh1_env.core import EnvConfig
 
 T = 100  # steps per episode (2 s at 50 Hz), in training and evaluation
@@ -74,10 +75,6 @@ def task_env(sign: str, version: str = "v1") -> dict:
     return env
 
 
-def _kwargs(env: dict) -> dict:
-    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in env.items()}
-
-
 def play(policy: Callable[[np.ndarray], np.ndarray], version: str = "v1") -> tuple[np.ndarray, np.ndarray]:
     """Per evaluation robot, the ORIGINAL-reward return and the length of its first episode (up to :data:`T`
     steps) under ``policy`` (batched, deterministic), on the task's env (Rh1Walk-``version``), robots reset with
@@ -86,7 +83,7 @@ def play(policy: Callable[[np.ndarray], np.ndarray], version: str = "v1") -> tup
     from rh1_env.vector_env import Rh1WalkVectorEnv
 
     cls, kwargs = (Rh1WalkV1VectorEnv, STAND) if version == "v1" else (Rh1WalkVectorEnv, STAND_V0)
-    env = cls(EVAL_ROBOTS, max_episode_steps=None, autoreset_mode="SameStep", parallel=False, **_kwargs(kwargs))
+    env = cls(EVAL_ROBOTS, max_episode_steps=None, autoreset_mode="SameStep", parallel=False, **env_kwargs(kwargs))
     obs, _ = env.reset(seed=EVAL_SEED)
     ret, length = np.zeros(EVAL_ROBOTS), np.zeros(EVAL_ROBOTS)
     alive = np.ones(EVAL_ROBOTS, dtype=bool)
