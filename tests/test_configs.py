@@ -28,7 +28,7 @@ import pytest
 import torch
 import yaml
 
-from agents import train_ppo, train_rllib, train_rsl
+from agents import run_config, train_ppo, train_rllib, train_rsl
 from agents.policies import POLICY_ENV, make_policy, policy_env_kwargs, policy_vector_env
 from rh1_env.command_core import action_size
 from rh1_env.core import EnvConfig
@@ -69,7 +69,7 @@ def assert_as_written(written: Any, got: Any, where: str) -> None:
 def check_env_section(written: dict) -> EnvConfig:
     """The ``env:`` section's ``EnvConfig`` (as the trainers build it: the section's keyword arguments over
     ``configs/env.yaml``) has each written field at its written value and every other field at configs/env.yaml's."""
-    env = EnvConfig.from_yaml_and_kwargs(**{k: tuple(v) if isinstance(v, list) else v for k, v in written.items()})
+    env = EnvConfig.from_yaml_and_kwargs(**run_config.env_kwargs(written))
     for f in fields(EnvConfig):
         if f.name in written:
             assert_as_written(written[f.name], getattr(env, f.name), f"env.{f.name}")
