@@ -19,13 +19,16 @@ effort · a. The other v1 terms are in ``tests/test_reward_v1.py``.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from agents.scripted import ScriptedPolicy
+from rh1_env import command_env, walk_env
 from rh1_env.command_env import Rh1WalkV1VectorEnv
+from rh1_env.core import REWARD_TERMS, SCALED_TERMS
 from rh1_env.vector_env import Rh1WalkVectorEnv
 
 from .pin_helpers import ContactKinematics, PinPair
@@ -46,20 +49,24 @@ WEIGHTS = {
     "yaw_rate": 0.55,
 }
 SCALES = {"zmp": 0.08, "com": 0.07, "joints": 0.3, "feet": 0.06, "velocity": 0.4, "yaw_rate": 0.5}
-# the docstring tables' defaults (the documented definition)
-DOC_WEIGHTS = {
-    "zmp": 1.0,
-    "com": 1.0,
-    "joints": 0.5,
-    "feet": 0.5,
-    "progress": 1.0,
-    "alive": 1.0,
-    "torque": 0.1,
-    "energy": 0.01,
-    "velocity": 1.0,
-    "yaw_rate": 0.5,
-}
-DOC_SCALES = {"zmp": 0.05, "com": 0.05, "joints": 0.5, "feet": 0.05, "velocity": 0.25, "yaw_rate": 0.3}
+
+
+def documented_defaults() -> tuple[dict, dict]:
+    """The default weight of v0's eight terms and v1's velocity and yaw_rate, and the σ of their exp kernels, read
+    from the env docstrings' Rewards tables (``| term | weight | exp(−… / σ²) … |``): the documented definition."""
+    weights, scales = {}, {}
+    for doc in (walk_env.__doc__, command_env.__doc__):
+        for row in re.finditer(r"^\| (\w+) \| ([\d.]+) \| (.*) \|$", doc, re.M):
+            weights[row[1]] = float(row[2])
+            sigma = re.match(r"exp\(.*? / ([\d.]+)²\)", row[3])
+            if sigma:
+                scales[row[1]] = float(sigma[1])
+    terms = (*REWARD_TERMS, "velocity", "yaw_rate")
+    assert set(terms) <= set(weights), set(terms) - set(weights)
+    return {k: weights[k] for k in terms}, {k: scales[k] for k in SCALED_TERMS if k in terms}
+
+
+DOC_WEIGHTS, DOC_SCALES = documented_defaults()
 GAITS = [
     {"n_steps": 6, "step_length": 0.12, "step_width": 0.18, "turn_per_step": 0.1},
     {"n_steps": 7, "step_length": 0.08, "step_width": 0.19, "turn_per_step": -0.1},
